@@ -1,0 +1,53 @@
+# SCOMP / DE2 / AmigoBot co-simulation. Every target sets itself up first.
+SHELL := /bin/bash
+VENV  := .venv
+PY    := $(VENV)/bin/python
+SCOMP := $(VENV)/bin/scomp
+STAMP := $(VENV)/.installed
+
+COURSE   ?= demo
+FIRMWARE ?=
+SWITCHES ?=
+SEED     ?=
+CLK_HZ   ?=
+WAVES    ?=
+OUT      ?=
+ENGINE   ?=
+# number of random instructions in the RTL-vs-ISS differential test
+DIFF_INSTRUCTIONS ?=
+# pytest-xdist workers (auto = one per core)
+JOBS ?= auto
+
+.PHONY: setup test test-fast sim bench compare clean
+
+setup: $(STAMP)
+	@bash tools/ensure-ghdl.sh
+
+$(STAMP): pyproject.toml
+	@test -x $(PY) || python3 -m venv $(VENV)
+	@$(PY) -m pip install -q --upgrade pip >/dev/null
+	@$(PY) -m pip install -q -e '.[test]'
+	@touch $@
+
+test: setup
+	@DIFF_INSTRUCTIONS=$(DIFF_INSTRUCTIONS) $(PY) -m pytest -n $(JOBS) tests
+
+# the pure-Python tests only (seconds)
+test-fast: setup
+	@$(PY) -m pytest -n $(JOBS) -m "not simulator_required" tests
+
+sim: setup
+	@$(SCOMP) sim --course $(COURSE) \
+	  $(if $(FIRMWARE),--firmware $(FIRMWARE)) $(if $(SWITCHES),--switches $(SWITCHES)) \
+	  $(if $(SEED),--seed $(SEED)) $(if $(CLK_HZ),--clk-hz $(CLK_HZ)) \
+	  $(if $(filter 1 yes true,$(WAVES)),--waves) $(if $(OUT),--out $(OUT)) \
+	  $(if $(ENGINE),--engine $(ENGINE))
+
+bench: setup
+	@$(PY) -m tb.bench --out build/bench.json
+
+compare: setup
+	@$(SCOMP) compare --out build/compare
+
+clean:
+	rm -rf build sim_build results.xml

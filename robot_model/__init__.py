@@ -1,0 +1,1 @@
+"""The simulated AmigoBot: kinematics, encoders, sonars and collisions (numpy, no cocotb)."""

@@ -1,0 +1,102 @@
+"""The ``scomp`` command: asm, run, sim, batch, compare.
+
+Each subcommand's work lives in its own module, imported only when used, so
+``scomp asm`` never imports cocotb or numpy.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from scomp.errors import UserError
+
+
+def _int(text: str) -> int:
+    """An integer flag: decimal, 0x.. hex or 0b.. binary."""
+    try:
+        return int(text, 0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="scomp", description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+
+    a = sub.add_parser("asm", help="assemble SCASM-style source into a Quartus .mif")
+    a.add_argument("source")
+    a.add_argument("-o", "--output", help="the .mif to write (default: beside the source)")
+    a.add_argument("--listing", help="listing file (default: <output>.lst)")
+    a.add_argument("--symbols", help="symbol table file (default: <output>.sym)")
+
+    r = sub.add_parser("run", help="run a bare program from reset until it halts (JUMP to itself)")
+    r.add_argument("program", help=".asm or .mif")
+    r.add_argument("--engine", choices=("iss", "rtl"), default="iss")
+    r.add_argument("--max-cycles", type=_int, default=10_000_000)
+    r.add_argument("--clk-hz", type=_int, default=100_000)
+    r.add_argument("--switches", type=_int, default=0, help="raw switch word SW15..SW0")
+    r.add_argument("--json", action="store_true", help="print one JSON line")
+    r.add_argument("--trace", help="write one line per instruction to this file")
+    r.add_argument("--waves", help="(rtl) write a VCD of the run to this file")
+
+    s = sub.add_parser("sim", help="co-simulate firmware driving the AmigoBot around a course")
+    s.add_argument("--course", required=True, help="a name in courses/ or a path to a .toml")
+    s.add_argument("--run", dest="run_name", help="only the run with this name")
+    s.add_argument("--firmware", help="SCOMP assembly or .mif (default firmware/wallfollow.asm)")
+    s.add_argument("--switches", type=_int, help="raw switch word, overrides the course's")
+    s.add_argument("--seed", type=_int, default=1)
+    s.add_argument("--clk-hz", type=_int)
+    s.add_argument("--engine", choices=("rtl", "iss"), default="rtl")
+    s.add_argument("--sonar", help="sonar preset (ideal|realistic), default realistic")
+    s.add_argument("--robot", help="robot description TOML (default robot_model/amigobot.toml)")
+    s.add_argument("--waves", action="store_true", help="also write VCD dumps")
+    s.add_argument("--out", help="output folder (default build/sim)")
+    s.add_argument("--json", action="store_true", help="print each result.json line")
+    s.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    b = sub.add_parser("batch", help="many runs in parallel, one ranked summary")
+    b.add_argument("spec", nargs="?", help="a batch TOML file")
+    b.add_argument("--firmware", nargs="*", default=[])
+    b.add_argument("--course", nargs="*", default=[])
+    b.add_argument("--seed", nargs="*", type=_int, default=[])
+    b.add_argument("--switches", nargs="*", type=_int, default=[])
+    b.add_argument("--engine", choices=("rtl", "iss"), default="rtl")
+    b.add_argument("--jobs", type=_int, default=0, help="worker processes (0 = one per core)")
+    b.add_argument("--dask", help="a Dask scheduler address, or 'local' for a local cluster")
+    b.add_argument("--out", help="output folder (default build/batch)")
+
+    c = sub.add_parser("compare", help="both firmwares x every course x sonar presets, one table")
+    c.add_argument("--out", default="build/compare")
+    c.add_argument("--engine", choices=("rtl", "iss"), default="iss")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        if args.cmd == "asm":
+            from scomp.asm import cli_asm
+            return cli_asm(args)
+        if args.cmd == "run":
+            from scomp.runner import cli_run
+            return cli_run(args)
+        if args.cmd == "sim":
+            from tb.sim import cli_sim
+            return cli_sim(args)
+        if args.cmd == "batch":
+            from tb.batch import cli_batch
+            return cli_batch(args)
+        if args.cmd == "compare":
+            from tb.compare import cli_compare
+            return cli_compare(args)
+    except UserError as e:
+        print(f"scomp {args.cmd}: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("scomp: interrupted", file=sys.stderr)
+        return 130
+    return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

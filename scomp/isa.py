@@ -1,0 +1,100 @@
+"""The SCOMP opcode table: the one source of truth for every opcode.
+
+The assembler, the disassembler, the instruction-set simulator, the VHDL
+package ``rtl/scomp_pkg.vhd`` (generated from this table, checked by a test)
+and the docs all read it.  Contract: ``shared/spec/scomp-isa.md``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+WORD_MASK = 0xFFFF
+MEM_WORDS = 1024
+ADDR_MASK = MEM_WORDS - 1
+STACK_DEPTH = 8
+
+
+class Operand(str, Enum):
+    """What an instruction's 10-bit operand field holds."""
+
+    NONE = "none"    # no operand; the field is 0
+    ADDR = "addr"    # a memory address 0..1023
+    IMM = "imm"      # a signed immediate -512..511 (sign-extended from 10 bits)
+    IO = "io"        # an IO address 0..255 (IR[7:0])
+    SHIFT = "shift"  # SHIFT: signed amount -15..15, or a raw 5-bit field
+
+
+@dataclass(frozen=True)
+class Op:
+    mnemonic: str
+    code: int       # IR[15:10]
+    operand: Operand
+    clocks: int     # FETCH + DECODE + execute states
+    effect: str     # one line, for the docs
+
+
+# Clocks per instruction (spec): FETCH and DECODE one each; NOP and reserved
+# codes 0 more (2); STORE, ILOAD and OUT 2 more (4); ISTORE 3 more (5); every
+# other instruction 1 more (3).
+OPS: tuple[Op, ...] = (
+    Op("NOP", 0x00, Operand.NONE, 2, "nothing"),
+    Op("LOAD", 0x01, Operand.ADDR, 3, "AC <- M[x]"),
+    Op("STORE", 0x02, Operand.ADDR, 4, "M[x] <- AC"),
+    Op("ADD", 0x03, Operand.ADDR, 3, "AC <- AC + M[x]"),
+    Op("SUB", 0x04, Operand.ADDR, 3, "AC <- AC - M[x]"),
+    Op("JUMP", 0x05, Operand.ADDR, 3, "PC <- x"),
+    Op("JNEG", 0x06, Operand.ADDR, 3, "if AC < 0: PC <- x"),
+    Op("JPOS", 0x07, Operand.ADDR, 3, "if AC > 0: PC <- x"),
+    Op("JZERO", 0x08, Operand.ADDR, 3, "if AC = 0: PC <- x"),
+    Op("AND", 0x09, Operand.ADDR, 3, "AC <- AC and M[x]"),
+    Op("OR", 0x0A, Operand.ADDR, 3, "AC <- AC or M[x]"),
+    Op("XOR", 0x0B, Operand.ADDR, 3, "AC <- AC xor M[x]"),
+    Op("SHIFT", 0x0C, Operand.SHIFT, 3, "logical shift; bit 4 = right, bits 3..0 = amount"),
+    Op("ADDI", 0x0D, Operand.IMM, 3, "AC <- AC + sign_extend(imm10)"),
+    Op("ILOAD", 0x0E, Operand.ADDR, 4, "AC <- M[M[x] mod 1024]"),
+    Op("ISTORE", 0x0F, Operand.ADDR, 5, "M[M[x] mod 1024] <- AC"),
+    Op("CALL", 0x10, Operand.ADDR, 3, "push PC+1; PC <- x"),
+    Op("RETURN", 0x11, Operand.NONE, 3, "PC <- pop (0 when empty)"),
+    Op("IN", 0x12, Operand.IO, 3, "AC <- IO[p]"),
+    Op("OUT", 0x13, Operand.IO, 4, "IO[p] <- AC"),
+    Op("LOADI", 0x17, Operand.IMM, 3, "AC <- sign_extend(imm10)"),
+    Op("MULT", 0x18, Operand.ADDR, 3, "{HI,LO} <- AC * M[x] (signed)"),
+    Op("MLO", 0x19, Operand.NONE, 3, "AC <- LO"),
+    Op("MHI", 0x1A, Operand.NONE, 3, "AC <- HI"),
+    Op("DIV", 0x1B, Operand.ADDR, 3, "AC <- AC / M[x]; REMAI <- remainder"),
+    Op("REM", 0x1C, Operand.NONE, 3, "AC <- REMAI"),
+    Op("SHIFT2", 0x1D, Operand.ADDR, 3, "logical shift by M[x][3:0]; M[x][4] = 1 left"),
+    Op("SHIFT3", 0x1E, Operand.ADDR, 3, "rotate by M[x][3:0]; M[x][4] = 1 left"),
+)
+
+RESERVED_CLOCKS = 2  # reserved opcodes execute as NOP
+
+BY_NAME: dict[str, Op] = {op.mnemonic: op for op in OPS}
+BY_CODE: dict[int, Op] = {op.code: op for op in OPS}
+
+
+def clocks_of(code: int) -> int:
+    """Clocks taken by an instruction with opcode ``code`` (reserved codes: as NOP)."""
+    op = BY_CODE.get(code)
+    return op.clocks if op is not None else RESERVED_CLOCKS
+
+
+def encode(code: int, operand: int = 0) -> int:
+    """One instruction word from a 6-bit opcode and a 10-bit operand field."""
+    return ((code & 0x3F) << 10) | (operand & 0x3FF)
+
+
+def decode(word: int) -> tuple[int, int]:
+    """(opcode, 10-bit operand field) of an instruction word."""
+    return (word >> 10) & 0x3F, word & 0x3FF
+
+
+def to_signed16(v: int) -> int:
+    v &= WORD_MASK
+    return v - 0x10000 if v & 0x8000 else v
+
+
+def sign_extend10(v: int) -> int:
+    v &= 0x3FF
+    return v - 0x400 if v & 0x200 else v

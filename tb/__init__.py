@@ -1,0 +1,1 @@
+"""Test benches and co-simulation glue: the only code that knows both GHDL/cocotb and the plant."""
