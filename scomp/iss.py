@@ -1,0 +1,462 @@
+"""SCOMP instruction-set simulator, clock-exact.
+
+Contract: ``shared/spec/scomp-isa.md`` (semantics, clocks) and
+``docs/architecture.md`` (this API, the IO timing).  Opcodes, operand kinds
+and clock counts come from :mod:`scomp.isa`; nothing is re-typed here except
+the dispatch on the opcode values themselves, which reads the constants from
+``isa.BY_NAME``.
+
+Two execution paths that must agree exactly (a test checks it):
+
+* :meth:`Iss.step` -- the simple reference path: fetch ``mem[pc]``, decode it,
+  execute.  Used by tests and traces.
+* :meth:`Iss.run` / :meth:`Iss.run_until` -- the fast path: one tight loop
+  over a per-address pre-decoded program (parallel lists ``_ops``/``_args``),
+  with all state in locals.  A STORE/ISTORE marks the written address for
+  re-decoding, so self-modifying code works.
+
+Memory written from outside (``iss.mem[a] = v``) must be followed by
+:meth:`Iss.invalidate` (or :meth:`Iss.reset`, which re-decodes everything);
+:meth:`Iss.poke` does both.
+
+Halt: a JUMP to its own address executes once (counted in ``cycles`` and
+``instructions``) and sets ``halted``.  :meth:`run` stops there.  The CPU
+itself does not stop (the RTL keeps executing the JUMP), so :meth:`step` and
+:meth:`run_until` keep executing it, 3 clocks each; ``run_until`` skips
+ahead arithmetically, giving exactly the counts the loop would.
+"""
+from __future__ import annotations
+
+from typing import Protocol, Sequence
+
+from scomp import isa
+
+__all__ = ["IoBus", "Iss"]
+
+
+class IoBus(Protocol):
+    """The IN/OUT devices.  ``cycle`` is the clock of the IO strobe
+    (instruction start cycle + 2)."""
+
+    def io_read(self, addr: int, cycle: int) -> int: ...  # 16-bit; unanswered -> 0
+
+    def io_write(self, addr: int, value: int, cycle: int) -> None: ...
+
+
+def _code(name: str) -> int:
+    return isa.BY_NAME[name].code
+
+
+# Opcode values, read from the table (never re-typed).
+NOP = _code("NOP")
+LOAD = _code("LOAD")
+STORE = _code("STORE")
+ADD = _code("ADD")
+SUB = _code("SUB")
+JUMP = _code("JUMP")
+JNEG = _code("JNEG")
+JPOS = _code("JPOS")
+JZERO = _code("JZERO")
+AND = _code("AND")
+OR = _code("OR")
+XOR = _code("XOR")
+SHIFT = _code("SHIFT")
+ADDI = _code("ADDI")
+ILOAD = _code("ILOAD")
+ISTORE = _code("ISTORE")
+CALL = _code("CALL")
+RETURN = _code("RETURN")
+IN = _code("IN")
+OUT = _code("OUT")
+LOADI = _code("LOADI")
+MULT = _code("MULT")
+MLO = _code("MLO")
+MHI = _code("MHI")
+DIV = _code("DIV")
+REM = _code("REM")
+SHIFT2 = _code("SHIFT2")
+SHIFT3 = _code("SHIFT3")
+
+# Pseudo-opcodes of the pre-decoded program (outside the 6-bit range).
+_HALT = 64    # JUMP to its own address
+_DIRTY = 65   # written since decoded: decode again before executing
+
+MASK = isa.WORD_MASK
+AMASK = isa.ADDR_MASK
+DEPTH = isa.STACK_DEPTH
+MEM_WORDS = isa.MEM_WORDS
+
+_C = {op.code: op.clocks for op in isa.OPS}
+C_NOP = isa.RESERVED_CLOCKS
+C_LOAD = _C[LOAD]
+C_STORE = _C[STORE]
+C_ILOAD = _C[ILOAD]
+C_ISTORE = _C[ISTORE]
+C_OUT = _C[OUT]
+C_JUMP = _C[JUMP]
+
+
+def shift_logical(ac: int, field: int, right_when_bit4: bool) -> int:
+    """A logical shift of the 16-bit ``ac`` by ``field[3:0]``; ``field[4]``
+    selects the direction: right when it equals ``right_when_bit4``."""
+    n = field & 0xF
+    if bool(field & 0x10) == right_when_bit4:
+        return ac >> n
+    return (ac << n) & MASK
+
+
+def rotate(ac: int, field: int) -> int:
+    """SHIFT3: rotate the 16-bit ``ac`` by ``field[3:0]``; ``field[4]`` = 1 left."""
+    n = field & 0xF
+    if field & 0x10:
+        return ((ac << n) | (ac >> (16 - n))) & MASK
+    return ((ac >> n) | (ac << (16 - n))) & MASK
+
+
+def divide(ac: int, d: int) -> tuple[int, int]:
+    """DIV: (quotient, remainder) as 16-bit words, per the spec's edge cases."""
+    if d == 0:
+        return 0xFFFF, ac
+    a = ac - 0x10000 if ac & 0x8000 else ac
+    b = d - 0x10000 if d & 0x8000 else d
+    q = abs(a) // abs(b)
+    if (a < 0) != (b < 0):
+        q = -q
+    r = a - q * b
+    return q & MASK, r & MASK   # -32768 / -1 = 32768 -> 0x8000, remainder 0
+
+
+def _predecode(addr: int, word: int) -> tuple[int, int]:
+    """(dispatch code, prepared operand) of ``word`` stored at ``addr``."""
+    code = (word >> 10) & 0x3F
+    field = word & 0x3FF
+    op = isa.BY_CODE.get(code)
+    if op is None:
+        return NOP, 0
+    kind = op.operand
+    if kind is isa.Operand.IMM:
+        return code, (field - 0x400 if field & 0x200 else field) & MASK
+    if kind is isa.Operand.IO:
+        return code, field & 0xFF
+    if code == JUMP and field == addr:
+        return _HALT, field
+    return code, field
+
+
+class Iss:
+    """The SCOMP CPU: registers, 1024 words of memory, an optional IO bus."""
+
+    def __init__(self, memory: Sequence[int], io: IoBus | None = None) -> None:
+        if len(memory) > MEM_WORDS:
+            raise ValueError(f"memory image has {len(memory)} words; SCOMP has {MEM_WORDS}")
+        self.mem: list[int] = [int(w) & MASK for w in memory] + [0] * (MEM_WORDS - len(memory))
+        self.io = io
+        self._ops: list[int] = [0] * MEM_WORDS
+        self._args: list[int] = [0] * MEM_WORDS
+        self._words: list[int] = [0] * MEM_WORDS  # the word each _ops entry was decoded from
+        self.reset()
+
+    # ----------------------------------------------------------------- state
+    def reset(self) -> None:
+        """KEY0: PC, AC, IR, stack, LO/HI/REMAI cleared, memory kept, counters 0."""
+        self.pc = 0
+        self.ac = 0
+        self.ir = 0
+        self.lo = 0
+        self.hi = 0
+        self.remai = 0
+        self.stack: list[int] = []
+        self.cycles = 0
+        self.instructions = 0
+        self.halted = False
+        self.invalidate()
+
+    def invalidate(self, addr: int | None = None) -> None:
+        """Re-decode ``addr`` (or all memory) after writing ``mem`` directly."""
+        addrs = range(MEM_WORDS) if addr is None else (addr & AMASK,)
+        mem, ops, args, words = self.mem, self._ops, self._args, self._words
+        for a in addrs:
+            w = mem[a] & MASK
+            mem[a] = w
+            words[a] = w
+            ops[a], args[a] = _predecode(a, w)
+
+    def poke(self, addr: int, value: int) -> None:
+        """Write one memory word from outside (keeps the decoded program current)."""
+        self.mem[addr & AMASK] = value & MASK
+        self.invalidate(addr)
+
+    def _write(self, addr: int, value: int) -> None:
+        self.mem[addr] = value
+        self._ops[addr] = _DIRTY
+
+    def _in(self, port: int, cycle: int) -> int:
+        return self.io.io_read(port, cycle) & MASK if self.io is not None else 0
+
+    # ------------------------------------------------------ reference path
+    def step(self) -> None:
+        """Execute one instruction (the simple reference path)."""
+        start = self.cycles
+        pc = self.pc
+        ir = self.mem[pc]
+        self.ir = ir
+        code, field = isa.decode(ir)
+        op = isa.BY_CODE.get(code)
+        nxt = (pc + 1) & AMASK
+        ac = self.ac
+        if op is None:                       # reserved: a NOP
+            self.cycles = start + isa.RESERVED_CLOCKS
+            self.pc = nxt
+            self.instructions += 1
+            return
+        name = op.mnemonic
+        x = field
+        if name == "NOP":
+            pass
+        elif name == "LOAD":
+            ac = self.mem[x]
+        elif name == "STORE":
+            self._write(x, ac)
+        elif name == "ADD":
+            ac = (ac + self.mem[x]) & MASK
+        elif name == "SUB":
+            ac = (ac - self.mem[x]) & MASK
+        elif name == "JUMP":
+            nxt = x
+            if x == pc:
+                self.halted = True
+        elif name == "JNEG":
+            if ac & 0x8000:
+                nxt = x
+        elif name == "JPOS":
+            if ac and not ac & 0x8000:
+                nxt = x
+        elif name == "JZERO":
+            if ac == 0:
+                nxt = x
+        elif name == "AND":
+            ac &= self.mem[x]
+        elif name == "OR":
+            ac |= self.mem[x]
+        elif name == "XOR":
+            ac ^= self.mem[x]
+        elif name == "SHIFT":
+            ac = shift_logical(ac, field, right_when_bit4=True)
+        elif name == "ADDI":
+            ac = (ac + isa.sign_extend10(field)) & MASK
+        elif name == "ILOAD":
+            ac = self.mem[self.mem[x] & AMASK]
+        elif name == "ISTORE":
+            self._write(self.mem[x] & AMASK, ac)
+        elif name == "CALL":
+            self.stack.append(nxt)
+            if len(self.stack) > isa.STACK_DEPTH:
+                del self.stack[0]
+            nxt = x
+        elif name == "RETURN":
+            nxt = self.stack.pop() if self.stack else 0
+        elif name == "IN":
+            ac = self._in(field & 0xFF, start + 2)
+        elif name == "OUT":
+            if self.io is not None:
+                self.io.io_write(field & 0xFF, ac, start + 2)
+        elif name == "LOADI":
+            ac = isa.sign_extend10(field) & MASK
+        elif name == "MULT":
+            p = isa.to_signed16(ac) * isa.to_signed16(self.mem[x])
+            self.lo = p & MASK
+            self.hi = (p >> 16) & MASK
+        elif name == "MLO":
+            ac = self.lo
+        elif name == "MHI":
+            ac = self.hi
+        elif name == "DIV":
+            ac, self.remai = divide(ac, self.mem[x])
+        elif name == "REM":
+            ac = self.remai
+        elif name == "SHIFT2":
+            ac = shift_logical(ac, self.mem[x], right_when_bit4=False)
+        elif name == "SHIFT3":
+            ac = rotate(ac, self.mem[x])
+        else:  # pragma: no cover - a new table entry without semantics here
+            raise NotImplementedError(f"no semantics for {name}")
+        self.ac = ac
+        self.pc = nxt
+        self.cycles = start + op.clocks
+        self.instructions += 1
+
+    # ------------------------------------------------------------ fast path
+    def run(self, max_cycles: int) -> None:
+        """Run until halted or ``cycles >= max_cycles``."""
+        if not self.halted:
+            self._loop(max_cycles, True)
+
+    def run_until(self, cycle: int) -> None:
+        """Run instructions while ``cycles < cycle`` (co-simulation), halted or not.
+
+        The last instruction may end up to 4 clocks past ``cycle``."""
+        self._loop(cycle, False)
+
+    def _loop(self, limit: int, stop_on_halt: bool) -> None:  # noqa: C901 - one tight loop by design
+        mem = self.mem
+        ops = self._ops
+        args = self._args
+        words = self._words
+        stack = self.stack
+        io = self.io
+        pc = self.pc
+        pc0 = pc
+        ac = self.ac
+        lo = self.lo
+        hi = self.hi
+        remai = self.remai
+        cyc = self.cycles
+        n = self.instructions
+        halted = self.halted
+        ran = False
+        while cyc < limit:
+            op = ops[pc]
+            x = args[pc]
+            pc0 = pc
+            ran = True
+            if op == LOAD:
+                ac = mem[x]
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == STORE:
+                mem[x] = ac
+                ops[x] = 65
+                pc = (pc + 1) & 1023
+                cyc += 4
+            elif op == ADD:
+                ac = (ac + mem[x]) & 0xFFFF
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == JUMP:
+                pc = x
+                cyc += 3
+            elif op == JZERO:
+                pc = x if ac == 0 else (pc + 1) & 1023
+                cyc += 3
+            elif op == JNEG:
+                pc = x if ac & 0x8000 else (pc + 1) & 1023
+                cyc += 3
+            elif op == JPOS:
+                pc = x if 0 < ac < 0x8000 else (pc + 1) & 1023
+                cyc += 3
+            elif op == SUB:
+                ac = (ac - mem[x]) & 0xFFFF
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == ADDI:
+                ac = (ac + x) & 0xFFFF
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == IN:
+                ac = io.io_read(x, cyc + 2) & 0xFFFF if io is not None else 0
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == OUT:
+                if io is not None:
+                    io.io_write(x, ac, cyc + 2)
+                pc = (pc + 1) & 1023
+                cyc += 4
+            elif op == LOADI:
+                ac = x
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == AND:
+                ac &= mem[x]
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == CALL:
+                stack.append((pc + 1) & 1023)
+                if len(stack) > DEPTH:
+                    del stack[0]
+                pc = x
+                cyc += 3
+            elif op == RETURN:
+                pc = stack.pop() if stack else 0
+                cyc += 3
+            elif op == SHIFT:
+                n_ = x & 0xF
+                ac = ac >> n_ if x & 0x10 else (ac << n_) & 0xFFFF
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == OR:
+                ac |= mem[x]
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == XOR:
+                ac ^= mem[x]
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == NOP:
+                pc = (pc + 1) & 1023
+                cyc += 2
+            elif op == ILOAD:
+                ac = mem[mem[x] & 1023]
+                pc = (pc + 1) & 1023
+                cyc += 4
+            elif op == ISTORE:
+                t = mem[x] & 1023
+                mem[t] = ac
+                ops[t] = 65
+                pc = (pc + 1) & 1023
+                cyc += 5
+            elif op == MULT:
+                b = mem[x]
+                p = (ac - 0x10000 if ac & 0x8000 else ac) * (b - 0x10000 if b & 0x8000 else b)
+                lo = p & 0xFFFF
+                hi = (p >> 16) & 0xFFFF
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == MLO:
+                ac = lo
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == MHI:
+                ac = hi
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == DIV:
+                ac, remai = divide(ac, mem[x])
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == REM:
+                ac = remai
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == SHIFT2:
+                ac = shift_logical(ac, mem[x], False)
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == SHIFT3:
+                ac = rotate(ac, mem[x])
+                pc = (pc + 1) & 1023
+                cyc += 3
+            elif op == 64:  # _HALT: JUMP to itself
+                cyc += 3
+                n += 1
+                halted = True
+                if not stop_on_halt and cyc < limit:
+                    k = -(-(limit - cyc) // 3)   # the loop would run k more times
+                    cyc += 3 * k
+                    n += k
+                break
+            else:  # _DIRTY: decode the word again and dispatch it
+                w = mem[pc]
+                words[pc] = w
+                ops[pc], args[pc] = _predecode(pc, w)
+                continue
+            n += 1
+        self.pc = pc
+        self.ac = ac
+        self.lo = lo
+        self.hi = hi
+        self.remai = remai
+        self.cycles = cyc
+        self.instructions = n
+        self.halted = halted
+        if ran:
+            self.ir = words[pc0]
