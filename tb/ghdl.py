@@ -89,19 +89,29 @@ def build_dir(name: str) -> Path:
 
 
 def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = False) -> Path:
-    """Analyse and elaborate ``toplevel`` into build/ghdl/<backend>/<name>; return that folder."""
+    """Analyse and elaborate ``toplevel`` into build/ghdl/<backend>/<name>; return that folder.
+
+    With ``quiet`` GHDL's output goes to ``build.log`` in that folder; a failed
+    build raises :class:`UserError` naming the log and quoting its end.
+    """
     from cocotb_tools.runner import get_runner
 
     _select_backend()
     folder = build_dir(name)
     with _locked(folder):
         runner = get_runner("ghdl")
-        runner.build(
-            sources=[str(s) for s in sources],
-            hdl_toplevel=toplevel,
-            build_args=STD_ARGS,
-            build_dir=str(folder),
-        )
+        log = folder / "build.log"
+        try:
+            runner.build(
+                sources=[str(s) for s in sources],
+                hdl_toplevel=toplevel,
+                build_args=STD_ARGS,
+                build_dir=str(folder),
+                log_file=str(log) if quiet else None,
+            )
+        except RuntimeError as e:
+            tail = log.read_text(errors="replace").strip().splitlines()[-15:] if quiet and log.exists() else []
+            raise UserError(f"GHDL could not build {toplevel} ({e}); see {log}:\n" + "\n".join(tail)) from None
     return folder
 
 
