@@ -80,6 +80,7 @@ SHIFT3 = _code("SHIFT3")
 # Pseudo-opcodes of the pre-decoded program (outside the 6-bit range).
 _HALT = 64    # JUMP to its own address
 _DIRTY = 65   # written since decoded: decode again before executing
+_WRAP = 66    # the slot after address 1023: continue at 0
 
 MASK = isa.WORD_MASK
 AMASK = isa.ADDR_MASK
@@ -151,8 +152,9 @@ class Iss:
             raise ValueError(f"memory image has {len(memory)} words; SCOMP has {MEM_WORDS}")
         self.mem: list[int] = [int(w) & MASK for w in memory] + [0] * (MEM_WORDS - len(memory))
         self.io = io
-        self._ops: list[int] = [0] * MEM_WORDS
-        self._args: list[int] = [0] * MEM_WORDS
+        # one extra slot past the end: _WRAP, so the fast loop can do pc += 1
+        self._ops: list[int] = [0] * MEM_WORDS + [_WRAP]
+        self._args: list[int] = [0] * (MEM_WORDS + 1)
         self._words: list[int] = [0] * MEM_WORDS  # the word each _ops entry was decoded from
         self.reset()
 
@@ -298,6 +300,35 @@ class Iss:
         self._loop(cycle, False)
 
     def _loop(self, limit: int, stop_on_halt: bool) -> None:  # noqa: C901 - one tight loop by design
+        _NOP = NOP
+        _LOAD = LOAD
+        _STORE = STORE
+        _ADD = ADD
+        _SUB = SUB
+        _JUMP = JUMP
+        _JNEG = JNEG
+        _JPOS = JPOS
+        _JZERO = JZERO
+        _AND = AND
+        _OR = OR
+        _XOR = XOR
+        _SHIFT = SHIFT
+        _ADDI = ADDI
+        _ILOAD = ILOAD
+        _ISTORE = ISTORE
+        _CALL = CALL
+        _RETURN = RETURN
+        _IN = IN
+        _OUT = OUT
+        _LOADI = LOADI
+        _MULT = MULT
+        _MLO = MLO
+        _MHI = MHI
+        _DIV = DIV
+        _REM = REM
+        _SHIFT2 = SHIFT2
+        _SHIFT3 = SHIFT3
+        halt_, dirty_, wrap_ = _HALT, _DIRTY, _WRAP
         mem = self.mem
         ops = self._ops
         args = self._args
@@ -313,129 +344,128 @@ class Iss:
         cyc = self.cycles
         n = self.instructions
         halted = self.halted
-        ran = False
+        n_start = n
         while cyc < limit:
             op = ops[pc]
             x = args[pc]
             pc0 = pc
-            ran = True
-            if op == LOAD:
+            if op == _LOAD:
                 ac = mem[x]
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == STORE:
+            elif op == _STORE:
                 mem[x] = ac
-                ops[x] = 65
-                pc = (pc + 1) & 1023
+                ops[x] = dirty_
+                pc += 1
                 cyc += 4
-            elif op == ADD:
+            elif op == _ADD:
                 ac = (ac + mem[x]) & 0xFFFF
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == JUMP:
+            elif op == _JUMP:
                 pc = x
                 cyc += 3
-            elif op == JZERO:
-                pc = x if ac == 0 else (pc + 1) & 1023
+            elif op == _JZERO:
+                pc = x if ac == 0 else pc + 1
                 cyc += 3
-            elif op == JNEG:
-                pc = x if ac & 0x8000 else (pc + 1) & 1023
+            elif op == _JNEG:
+                pc = x if ac & 0x8000 else pc + 1
                 cyc += 3
-            elif op == JPOS:
-                pc = x if 0 < ac < 0x8000 else (pc + 1) & 1023
+            elif op == _JPOS:
+                pc = x if 0 < ac < 0x8000 else pc + 1
                 cyc += 3
-            elif op == SUB:
+            elif op == _SUB:
                 ac = (ac - mem[x]) & 0xFFFF
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == ADDI:
+            elif op == _ADDI:
                 ac = (ac + x) & 0xFFFF
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == IN:
+            elif op == _IN:
                 ac = io.io_read(x, cyc + 2) & 0xFFFF if io is not None else 0
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == OUT:
+            elif op == _OUT:
                 if io is not None:
                     io.io_write(x, ac, cyc + 2)
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 4
-            elif op == LOADI:
+            elif op == _LOADI:
                 ac = x
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == AND:
+            elif op == _AND:
                 ac &= mem[x]
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == CALL:
+            elif op == _CALL:
                 stack.append((pc + 1) & 1023)
                 if len(stack) > DEPTH:
                     del stack[0]
                 pc = x
                 cyc += 3
-            elif op == RETURN:
+            elif op == _RETURN:
                 pc = stack.pop() if stack else 0
                 cyc += 3
-            elif op == SHIFT:
+            elif op == _SHIFT:
                 n_ = x & 0xF
                 ac = ac >> n_ if x & 0x10 else (ac << n_) & 0xFFFF
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == OR:
+            elif op == _OR:
                 ac |= mem[x]
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == XOR:
+            elif op == _XOR:
                 ac ^= mem[x]
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == NOP:
-                pc = (pc + 1) & 1023
+            elif op == _NOP:
+                pc += 1
                 cyc += 2
-            elif op == ILOAD:
+            elif op == _ILOAD:
                 ac = mem[mem[x] & 1023]
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 4
-            elif op == ISTORE:
+            elif op == _ISTORE:
                 t = mem[x] & 1023
                 mem[t] = ac
-                ops[t] = 65
-                pc = (pc + 1) & 1023
+                ops[t] = dirty_
+                pc += 1
                 cyc += 5
-            elif op == MULT:
+            elif op == _MULT:
                 b = mem[x]
                 p = (ac - 0x10000 if ac & 0x8000 else ac) * (b - 0x10000 if b & 0x8000 else b)
                 lo = p & 0xFFFF
                 hi = (p >> 16) & 0xFFFF
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == MLO:
+            elif op == _MLO:
                 ac = lo
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == MHI:
+            elif op == _MHI:
                 ac = hi
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == DIV:
+            elif op == _DIV:
                 ac, remai = divide(ac, mem[x])
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == REM:
+            elif op == _REM:
                 ac = remai
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == SHIFT2:
+            elif op == _SHIFT2:
                 ac = shift_logical(ac, mem[x], False)
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == SHIFT3:
+            elif op == _SHIFT3:
                 ac = rotate(ac, mem[x])
-                pc = (pc + 1) & 1023
+                pc += 1
                 cyc += 3
-            elif op == 64:  # _HALT: JUMP to itself
+            elif op == halt_:  # JUMP to itself
                 cyc += 3
                 n += 1
                 halted = True
@@ -444,13 +474,16 @@ class Iss:
                     cyc += 3 * k
                     n += k
                 break
+            elif op == wrap_:  # the slot after 1023: continue at 0
+                pc = 0
+                continue
             else:  # _DIRTY: decode the word again and dispatch it
                 w = mem[pc]
                 words[pc] = w
                 ops[pc], args[pc] = _predecode(pc, w)
                 continue
             n += 1
-        self.pc = pc
+        self.pc = pc & 1023
         self.ac = ac
         self.lo = lo
         self.hi = hi
@@ -458,5 +491,5 @@ class Iss:
         self.cycles = cyc
         self.instructions = n
         self.halted = halted
-        if ran:
+        if n != n_start:
             self.ir = words[pc0]
