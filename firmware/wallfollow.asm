@@ -1,0 +1,394 @@
+; wallfollow.asm -- the 2011 ECE 2031 (section L06) wall follower, re-implemented
+; faithfully from its design report (shared/seed/design-report.txt).
+;
+; Four states (report section 3.2):
+;   forward         both wheels at the switch speed, until the lateral distance
+;                   leaves the 20 +- 1 cm band or a wall shows up in front
+;   adjust outward  (too close)  } every 100 ms (TIMER) the wheel commands are
+;   adjust inward   (too far)    } changed cumulatively by k * (R1 - 20 cm)
+;   inside turn     inside wheel of the turn stopped, the other one driven,
+;                   until the encoder difference C1 - C2 = theta * R = 90 deg
+; There is no "outside turn": the lateral reading is capped at 0x0140 (32 cm),
+; so the end of a wall is taken by "adjust inward" in small steps (3.3.1, 3.7).
+;
+; Inputs: R1 = min(DIST4, DIST5) (DIST1, DIST0 for a left wall), capped;
+;         forward = min(DIST2, DIST3).  0xFFFF (no echo) is -1 to JNEG, so it
+;         is special-cased, as the seed had to: lateral -> the cap, forward -> far.
+; Switches: SW6..SW0 = speed in velocity-command units (127 = 500 mm/s),
+;           SW10 = wall side (0 = right wall).  Read when KEY3 is pressed.
+; Keys (XIO, active low): KEY3 initialises (sonars on, LCD "KEY2"), KEY2 starts.
+;           KEY0 is SCOMP's hardware reset.
+; Displays (3.5): SEVENSEG = left|right wheel command (two hex bytes),
+;           SEVENSEG2 = robot speed (mm/s, hex), LCDA codes 0 RDY!, 1 KEY2,
+;           2 LEFT, 3 RGHT; red LEDs 7 and 8 rotated (SHIFT3) by the turning
+;           rate; green LEDs = completion bar of an inside turn (DIV, SHIFT2).
+;
+; The adjustment law, report eqs. (2) and (3):
+;   w_i[n] = w_i[n-1] + k1 (R1 - 20),  w_o[n] = w_o[n-1] - k2 (R1 - 20)
+; with w_i the wall-side wheel.  Taken literally with that sign a robot that is
+; too far (R1 > 20) would speed up its wall-side wheel and steer AWAY from the
+; wall, so the loop could never close; the seed's robot evidently steered
+; toward the wall, so the signs below are the ones that do:
+;   w_i -= k1 (R1 - 20),  w_o += k2 (R1 - 20)   (R1 in whole cm, truncated)
+; k1 = k2 = 1 command unit (3.9 mm/s) per cm per 100 ms: at the 32 cm cap the
+; difference grows by 24 units (94 mm/s) every 100 ms, which takes an outside
+; corner in a few steps; within a couple of cm of the band it grows by 2 units
+; per step, small enough not to overshoot the 2 cm band by much at moderate speed.
+; Each wheel is kept within 0..127 (the seed's robot never reversed a wheel).
+;
+; Inside turn: begins when the forward reading drops below IT_THR = 31.5 cm /
+; cos(12 deg) = 32.2 cm (report 3.3.1).  It ends at C1 - C2 = 0.5 pi 24 cm =
+; 37.7 cm = 181 counts of the spliced encoder word (3.3.3).  The seed used 154
+; counts on the real robot because its wheels slipped when decelerating from a
+; fast turn; the simulated robot does not slip, so the ideal 181 is used here.
+
+; ---------------------------------------------------------------- IO map
+SWITCHES:   EQU &H00
+LEDS:       EQU &H01
+TIMER:      EQU &H02
+XIO:        EQU &H03
+SEVENSEG:   EQU &H04
+SEVENSEG2:  EQU &H05
+LCD:        EQU &H06
+GLED:       EQU &H07
+LCDA:       EQU &H08        ; LCD ASCII_EN mode: the word is a state code
+LPOSLOW:    EQU &H80
+LPOSHIGH:   EQU &H81
+LVEL:       EQU &H82
+LVELCMD:    EQU &H83
+RPOSLOW:    EQU &H88
+RPOSHIGH:   EQU &H89
+RVEL:       EQU &H8A
+RVELCMD:    EQU &H8B
+DIST0:      EQU &HA8
+DIST1:      EQU &HA9
+DIST2:      EQU &HAA
+DIST3:      EQU &HAB
+DIST4:      EQU &HAC
+DIST5:      EQU &HAD
+DIST6:      EQU &HAE
+DIST7:      EQU &HAF
+SONAREN:    EQU &HB2
+
+; LCD state codes (docs/architecture.md)
+L_RDY:      EQU 0
+L_KEY2:     EQU 1
+L_LEFT:     EQU 2
+L_RGHT:     EQU 3
+
+; ---------------------------------------------------------------- reset
+            ORG     0
+Start:      LOADI   0
+            OUT     LVELCMD         ; wheels stopped
+            OUT     RVELCMD
+            OUT     SONAREN         ; sonars off
+            OUT     LEDS
+            OUT     GLED
+            OUT     SEVENSEG
+            OUT     SEVENSEG2
+            STORE   VL
+            STORE   VR
+            STORE   State
+            LOADI   L_RDY
+            OUT     LCDA            ; "RDY!"
+
+; KEY3: read the switches, enable the sonars of the chosen side
+WaitK3:     IN      XIO
+            AND     KEY3bit
+            JPOS    WaitK3          ; released (1): keep waiting
+            IN      SWITCHES
+            AND     SpeedMask
+            STORE   Speed
+            IN      SWITCHES
+            AND     SW10bit
+            SHIFT   -10
+            STORE   LeftW           ; 1 = follow a left wall
+            JPOS    InitL
+            LOAD    SonarsR         ; sonars 2, 3, 4, 5
+            JUMP    InitS
+InitL:      LOAD    SonarsL         ; sonars 0, 1, 2, 3
+InitS:      OUT     SONAREN
+            LOADI   L_KEY2
+            OUT     LCDA            ; "KEY2"
+
+; KEY2: go
+WaitK2:     IN      XIO
+            AND     KEY2bit
+            JPOS    WaitK2
+            LOADI   L_RGHT
+            SUB     LeftW           ; 3 RGHT, or 2 LEFT
+            OUT     LCDA
+
+; ---------------------------------------------------------------- forward
+Forward:    LOAD    Speed
+            STORE   VL
+            STORE   VR
+            CALL    Drive
+            LOADI   0
+            STORE   State           ; 0 = forward
+            OUT     GLED
+Main:       CALL    GetFront
+            SUB     ItThr
+            JNEG    ITurn           ; a wall ahead: inside turn
+            CALL    GetSide
+            STORE   R1
+            SUB     BandHi
+            JPOS    AdjIn           ; R1 > 21 cm
+            LOAD    R1
+            SUB     BandLo
+            JNEG    AdjOut          ; R1 < 19 cm
+            LOAD    State
+            JZERO   Main            ; in the band and already forward
+            JUMP    Forward         ; back in the band: straight again
+
+; ---------------------------------------------------------------- adjust
+AdjOut:     LOADI   1               ; 1 = adjust outward
+            JUMP    Adjust
+AdjIn:      LOADI   2               ; 2 = adjust inward
+Adjust:     STORE   State
+            LOAD    R1
+            ADDI    -200
+            DIV     Ten             ; R1 - 20, whole cm (toward zero)
+            STORE   Err
+            MULT    K1
+            MLO
+            STORE   D1              ; k1 (R1 - 20)
+            LOAD    Err
+            MULT    K2
+            MLO
+            STORE   D2              ; k2 (R1 - 20)
+            LOAD    LeftW
+            JPOS    AdjL
+            LOAD    VR              ; right wall: the right wheel is inside
+            SUB     D1
+            CALL    Clamp
+            STORE   VR
+            LOAD    VL
+            ADD     D2
+            CALL    Clamp
+            STORE   VL
+            JUMP    AdjWait
+AdjL:       LOAD    VL              ; left wall: the left wheel is inside
+            SUB     D1
+            CALL    Clamp
+            STORE   VL
+            LOAD    VR
+            ADD     D2
+            CALL    Clamp
+            STORE   VR
+AdjWait:    CALL    Drive
+            OUT     TIMER           ; the seed's 100 ms wait loop
+AdjTick:    IN      TIMER
+            JZERO   AdjTick
+            JUMP    Main
+
+; ---------------------------------------------------------------- inside turn
+ITurn:      LOADI   3               ; 3 = inside turn
+            STORE   State
+            CALL    GetL
+            STORE   L0
+            CALL    GetR
+            STORE   R0
+            LOAD    LeftW
+            JPOS    ITcw
+            LOADI   0               ; right wall: turn left (CCW) about the
+            STORE   VL              ; stopped left wheel
+            LOAD    Speed
+            STORE   VR
+            JUMP    ITgo
+ITcw:       LOAD    Speed           ; left wall: turn right (CW) about the
+            STORE   VL              ; stopped right wheel
+            LOADI   0
+            STORE   VR
+ITgo:       CALL    Drive
+ITloop:     CALL    GetL
+            SUB     L0
+            STORE   Turned          ; C2: left wheel travel (+ forward)
+            CALL    GetR
+            SUB     R0              ; -C1: the right count falls going forward
+            ADD     Turned
+            STORE   Turned          ; C2 - C1
+            LOAD    LeftW
+            JPOS    ITbar           ; left wall (CW): C2 - C1
+            LOADI   0
+            SUB     Turned
+            STORE   Turned          ; right wall (CCW): C1 - C2
+ITbar:      LOAD    Turned          ; green bar: n = 8 * turned / 181 LEDs
+            SHIFT   3
+            DIV     Turn90
+            JPOS    ITbar1
+            LOADI   0
+ITbar1:     STORE   T1
+            LOADI   8
+            SUB     T1
+            JPOS    ITbar2
+            LOADI   0
+ITbar2:     STORE   ShAmt           ; shift &HFF right by 8 - n
+            LOAD    Bar8
+            SHIFT2  ShAmt
+            OUT     GLED
+            LOAD    Turned
+            SUB     Turn90
+            JNEG    ITloop          ; not yet 90 degrees
+            JUMP    Forward
+
+; ---------------------------------------------------------------- subroutines
+; GetFront: AC = min(DIST2, DIST3); no echo counts as far away
+GetFront:   IN      DIST2
+            JNEG    GFno2
+            STORE   T2
+            IN      DIST3
+            JNEG    GFuse2
+            SUB     T2
+            JNEG    GFuse3
+GFuse2:     LOAD    T2
+            RETURN
+GFuse3:     ADD     T2
+            RETURN
+GFno2:      IN      DIST3
+            JNEG    GFfar
+            RETURN
+GFfar:      LOAD    Far
+            RETURN
+
+; GetSide: AC = R1 = min of the two lateral sonars, each capped at 0x0140
+GetSide:    LOAD    LeftW
+            JPOS    GSleft
+            IN      DIST4
+            CALL    CapR
+            STORE   T2
+            IN      DIST5
+            JUMP    GSmin
+GSleft:     IN      DIST1
+            CALL    CapR
+            STORE   T2
+            IN      DIST0
+GSmin:      CALL    CapR
+            SUB     T2
+            JNEG    GSa
+            LOAD    T2
+            RETURN
+GSa:        ADD     T2
+            RETURN
+
+; CapR: AC = min(AC, LatCap); no echo (0xFFFF, negative) -> LatCap
+CapR:       JNEG    CapC
+            SUB     LatCap
+            JPOS    CapC
+            ADD     LatCap
+            RETURN
+CapC:       LOAD    LatCap
+            RETURN
+
+; Clamp: AC limited to 0..VMax
+Clamp:      JNEG    ClZero
+            SUB     VMax
+            JPOS    ClMax
+            ADD     VMax
+            RETURN
+ClZero:     LOADI   0
+            RETURN
+ClMax:      LOAD    VMax
+            RETURN
+
+; GetL / GetR: the spliced 16-bit encoder word (LOW >> 8) | (HIGH << 8)
+; (reading LOW latches HIGH, so the pair is one coherent count)
+GetL:       IN      LPOSLOW
+            SHIFT   -8
+            STORE   T3
+            IN      LPOSHIGH
+            SHIFT   8
+            OR      T3
+            RETURN
+GetR:       IN      RPOSLOW
+            SHIFT   -8
+            STORE   T3
+            IN      RPOSHIGH
+            SHIFT   8
+            OR      T3
+            RETURN
+
+; Drive: send VL, VR to the wheels and update the displays
+Drive:      LOAD    VL
+            OUT     LVELCMD
+            LOAD    VR
+            OUT     RVELCMD
+            LOAD    VL              ; SEVENSEG: left byte | right byte
+            AND     LowByte
+            SHIFT   8
+            STORE   T3
+            LOAD    VR
+            AND     LowByte
+            OR      T3
+            OUT     SEVENSEG
+            LOAD    VL              ; SEVENSEG2: robot speed in mm/s
+            ADD     VR              ; (VL + VR) / 2 * 500 / 127
+            MULT    C125
+            MLO
+            DIV     C127
+            OUT     SEVENSEG2
+            LOAD    VR              ; red LEDs: 7 and 8, rotated by
+            SUB     VL              ; |VR - VL| / 4 (at most 7) places,
+            JNEG    DrRight         ; to the left when turning left
+            SHIFT   -2
+            CALL    Cap7
+            OR      LeftBit
+            JUMP    DrLeds
+DrRight:    XOR     AllOnes
+            ADDI    1
+            SHIFT   -2
+            CALL    Cap7
+DrLeds:     STORE   ShAmt
+            LOAD    LedBase
+            SHIFT3  ShAmt
+            OUT     LEDS
+            RETURN
+Cap7:       ADDI    -7
+            JPOS    Cap7a
+            ADDI    7
+            RETURN
+Cap7a:      LOADI   7
+            RETURN
+
+; ---------------------------------------------------------------- constants
+KEY2bit:    DW      &B010
+KEY3bit:    DW      &B100
+SpeedMask:  DW      &H007F          ; SW6..SW0
+SW10bit:    DW      &H0400
+SonarsR:    DW      &B00111100      ; sonars 2, 3, 4, 5
+SonarsL:    DW      &B00001111      ; sonars 0, 1, 2, 3
+ItThr:      DW      322             ; IT_THR, mm
+BandHi:     DW      210             ; 20 cm + 1 cm
+BandLo:     DW      190             ; 20 cm - 1 cm
+LatCap:     DW      &H0140          ; 320 mm lateral cap
+Far:        DW      &H7FFF
+Ten:        DW      10
+K1:         DW      1
+K2:         DW      1
+VMax:       DW      127
+Turn90:     DW      181             ; 0.5 pi * 24 cm * 4.85 counts/cm (seed: 154)
+Bar8:       DW      &H00FF
+LowByte:    DW      &H00FF
+C125:       DW      125
+C127:       DW      127
+LeftBit:    DW      &H0010          ; SHIFT2/SHIFT3 operand bit 4: 1 = left
+AllOnes:    DW      &HFFFF
+LedBase:    DW      &H0180          ; LEDR8 and LEDR7
+
+; ---------------------------------------------------------------- variables
+Speed:      DW      0
+LeftW:      DW      0
+State:      DW      0               ; 0 forward, 1 adj out, 2 adj in, 3 inside turn
+VL:         DW      0
+VR:         DW      0
+R1:         DW      0
+Err:        DW      0
+D1:         DW      0
+D2:         DW      0
+L0:         DW      0
+R0:         DW      0
+Turned:     DW      0
+ShAmt:      DW      0
+T1:         DW      0
+T2:         DW      0
+T3:         DW      0
