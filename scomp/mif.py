@@ -1,0 +1,266 @@
+"""Quartus Memory Initialization Files (.mif): write and read.
+
+Writing (:func:`format_mif`, :func:`write_mif`) gives exactly the layout of
+``shared/spec/scomp-isa.md``: a default range line, then one line per used
+word with a ``-- comment``.
+
+Reading (:func:`parse_mif`, :func:`read_mif`) accepts what Quartus accepts
+for a SCOMP memory: ``DEPTH``/``WIDTH`` (checked), ``ADDRESS_RADIX`` and
+``DATA_RADIX`` of HEX, BIN, OCT, DEC (signed) or UNS (HEX when absent),
+single addresses, ``[a..b]`` ranges, several data values after one address
+(consecutive words; after a range, a pattern repeated over it), ``--`` line
+comments and ``%`` block comments.  Errors are :class:`UserError` naming
+the file and line.
+
+:func:`write_files_atomically` is the all-or-nothing file writer the
+toolchain uses (temp files beside the targets, then renames).
+"""
+from __future__ import annotations
+
+import os
+import re
+import tempfile
+from pathlib import Path
+from typing import Iterable, Mapping, Sequence
+
+from scomp.errors import UserError
+
+DEPTH = 1024
+WIDTH = 16
+
+_RADIX = {"HEX": 16, "BIN": 2, "OCT": 8, "DEC": 10, "UNS": 10}
+
+
+# ------------------------------------------------------------------ writing
+def format_mif(
+    words: Sequence[int],
+    used: Iterable[int] | None = None,
+    comments: Mapping[int, str] | None = None,
+    depth: int = DEPTH,
+    width: int = WIDTH,
+) -> str:
+    """The .mif text: default every word to 0 (NOP), then list ``used``
+    addresses (default: the non-zero words) with their comments."""
+    if len(words) > depth:
+        raise ValueError(f"{len(words)} words do not fit a memory of depth {depth}")
+    addrs = sorted(set(used)) if used is not None else [a for a, w in enumerate(words) if w]
+    comments = comments or {}
+    aw = max(1, (depth - 1).bit_length() + 3 >> 2)      # address hex digits (3 for 1024)
+    dw = max(1, width + 3 >> 2)                          # data hex digits (4 for 16)
+    mask = (1 << width) - 1
+    rng = f"[{0:0{aw}X}..{depth - 1:0{aw}X}]"
+    lines = [
+        "-- Altera Memory Initialization File (MIF)",
+        f"DEPTH = {depth};",
+        f"WIDTH = {width};",
+        "ADDRESS_RADIX = HEX;",
+        "DATA_RADIX = HEX;",
+        "CONTENT",
+        "  BEGIN",
+        f"    {rng} : {0:0{dw}X};  -- Default to NOP",
+    ]
+    pad = 4 + len(rng)
+    for a in addrs:
+        w = words[a] if a < len(words) else 0
+        text = f"{a:0{aw}X}".rjust(pad) + f" : {w & mask:0{dw}X};"
+        c = comments.get(a, "").replace("\n", " ").strip()
+        lines.append(f"{text}  -- {c}" if c else text)
+    lines.append("END;")
+    return "\n".join(lines) + "\n"
+
+
+def write_files_atomically(files: Mapping[str | Path, str]) -> None:
+    """Write every file or none: each to a temp file in its folder, then all
+    renamed.  UserError (naming the file) if a folder is missing or not writable."""
+    temps: list[tuple[str, Path]] = []
+    try:
+        for path, text in files.items():
+            p = Path(path)
+            try:
+                fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent if str(p.parent) else ".")
+            except OSError as e:
+                raise UserError(f"{p}: cannot write: {e.strerror or e}") from None
+            temps.append((tmp, p))
+            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+                f.write(text)
+        for tmp, p in temps:
+            try:
+                os.replace(tmp, p)
+            except OSError as e:
+                raise UserError(f"{p}: cannot write: {e.strerror or e}") from None
+        temps = []
+    finally:
+        for tmp, _ in temps:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+
+
+def write_mif(path: str | Path, words: Sequence[int], used: Iterable[int] | None = None,
+              comments: Mapping[int, str] | None = None) -> None:
+    write_files_atomically({path: format_mif(words, used, comments)})
+
+
+# ------------------------------------------------------------------ reading
+_PUNCT = "[]=:;"
+
+
+def _tokens(text: str, filename: str) -> list[tuple[str, int]]:
+    """(token, line) pairs; comments dropped."""
+    out: list[tuple[str, int]] = []
+    line = 1
+    i = 0
+    n = len(text)
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            line += 1
+            i += 1
+        elif c.isspace():
+            i += 1
+        elif text.startswith("--", i):
+            j = text.find("\n", i)
+            i = n if j < 0 else j
+        elif c == "%":
+            j = text.find("%", i + 1)
+            if j < 0:
+                raise UserError(f"{filename}:{line}: '%' comment is not closed")
+            line += text.count("\n", i, j)
+            i = j + 1
+        elif c in _PUNCT:
+            out.append((c, line))
+            i += 1
+        elif text.startswith("..", i):
+            out.append(("..", line))
+            i += 2
+        else:
+            j = i
+            while j < n and not text[j].isspace() and text[j] not in _PUNCT and text[j] != "%" \
+                    and not text.startswith("..", j) and not text.startswith("--", j):
+                j += 1
+            out.append((text[i:j], line))
+            i = j
+    return out
+
+
+class _Reader:
+    def __init__(self, text: str, filename: str) -> None:
+        self.filename = filename
+        self.toks = _tokens(text, filename)
+        self.i = 0
+
+    def fail(self, msg: str, line: int | None = None) -> UserError:
+        if line is None:
+            line = self.toks[self.i][1] if self.i < len(self.toks) else (self.toks[-1][1] if self.toks else 1)
+        return UserError(f"{self.filename}:{line}: {msg}")
+
+    def peek(self) -> str | None:
+        return self.toks[self.i][0] if self.i < len(self.toks) else None
+
+    def take(self, what: str) -> tuple[str, int]:
+        if self.i >= len(self.toks):
+            raise self.fail(f"unexpected end of file, expected {what}")
+        t = self.toks[self.i]
+        self.i += 1
+        return t
+
+    def expect(self, tok: str) -> int:
+        t, line = self.take(f"'{tok}'")
+        if t.upper() != tok:
+            raise self.fail(f"expected '{tok}', found '{t}'", line)
+        return line
+
+
+def _number(tok: str, radix_name: str, line: int, filename: str, what: str) -> int:
+    radix = _RADIX[radix_name]
+    try:
+        if radix_name != "DEC" and tok.startswith(("-", "+")):
+            raise ValueError
+        return int(tok, radix)
+    except ValueError:
+        raise UserError(f"{filename}:{line}: bad {what} '{tok}' for radix {radix_name}") from None
+
+
+def parse_mif(text: str, filename: str = "<mif>", depth: int = DEPTH, width: int = WIDTH) -> list[int]:
+    """The ``depth`` words of a .mif (addresses not listed are 0)."""
+    r = _Reader(text, filename)
+    header: dict[str, tuple[str, int]] = {}
+    while True:
+        tok, line = r.take("CONTENT")
+        key = tok.upper()
+        if key == "CONTENT":
+            break
+        if key not in ("DEPTH", "WIDTH", "ADDRESS_RADIX", "DATA_RADIX"):
+            raise r.fail(f"unknown header keyword '{tok}'", line)
+        r.expect("=")
+        val, vline = r.take(f"a value for {key}")
+        r.expect(";")
+        header[key] = (val.upper(), vline)
+    for key in ("DEPTH", "WIDTH"):
+        if key not in header:
+            raise r.fail(f"{key} is missing from the header", line)
+    for key, want in (("DEPTH", depth), ("WIDTH", width)):
+        val, vline = header[key]
+        if not val.isdigit() or int(val) != want:
+            raise r.fail(f"{key} = {val}, but SCOMP's memory has {key} = {want}", vline)
+    radix = {}
+    for key in ("ADDRESS_RADIX", "DATA_RADIX"):
+        val, vline = header.get(key, ("HEX", line))
+        if val not in _RADIX:
+            raise r.fail(f"{key} = {val}: not one of {', '.join(_RADIX)}", vline)
+        radix[key] = val
+    r.expect("BEGIN")
+    words = [0] * depth
+    lo_data, hi_data = -(1 << (width - 1)), (1 << width) - 1
+    while True:
+        tok, line = r.take("an address or END")
+        if tok.upper() == "END":
+            if r.peek() == ";":
+                r.i += 1
+            if r.peek() is not None:
+                raise r.fail(f"text after END: '{r.peek()}'")
+            return words
+        if tok == "[":
+            a_tok, aline = r.take("a range start")
+            first = _number(a_tok, radix["ADDRESS_RADIX"], aline, filename, "address")
+            r.expect("..")
+            b_tok, bline = r.take("a range end")
+            last = _number(b_tok, radix["ADDRESS_RADIX"], bline, filename, "address")
+            r.expect("]")
+            if last < first:
+                raise r.fail(f"range [{a_tok}..{b_tok}] ends before it starts", line)
+            is_range = True
+        else:
+            first = last = _number(tok, radix["ADDRESS_RADIX"], line, filename, "address")
+            is_range = False
+        if not 0 <= first <= last < depth:
+            raise r.fail(f"address {tok if not is_range else f'[{a_tok}..{b_tok}]'} outside 0..{depth - 1:X} (hex)", line)
+        r.expect(":")
+        values: list[int] = []
+        while r.peek() not in (";", None):
+            d_tok, dline = r.take("data")
+            v = _number(d_tok, radix["DATA_RADIX"], dline, filename, "data value")
+            if not lo_data <= v <= hi_data or (v < 0 and radix["DATA_RADIX"] != "DEC"):
+                raise r.fail(f"data value '{d_tok}' does not fit {width} bits", dline)
+            values.append(v & ((1 << width) - 1))
+        r.expect(";")
+        if not values:
+            raise r.fail("no data after ':'", line)
+        if is_range:
+            for k, a in enumerate(range(first, last + 1)):
+                words[a] = values[k % len(values)]
+        else:
+            if first + len(values) > depth:
+                raise r.fail(f"{len(values)} data values from address {tok} run past the end of memory", line)
+            for k, v in enumerate(values):
+                words[first + k] = v
+
+
+def read_mif(path: str | Path, depth: int = DEPTH, width: int = WIDTH) -> list[int]:
+    """Read a .mif file; UserError naming the file (and line) on any problem."""
+    try:
+        text = Path(path).read_text(encoding="utf-8", errors="replace")
+    except OSError as e:
+        raise UserError(f"{path}: cannot read: {e.strerror or e}") from None
+    return parse_mif(text, str(path), depth, width)

@@ -1,0 +1,143 @@
+"""``scomp run``: run a bare program from reset until it halts (a JUMP to its
+own address) or ``--max-cycles`` clocks have passed.
+
+``scomp run FILE.asm|FILE.mif --engine iss|rtl [--max-cycles N] [--clk-hz N]
+[--switches W] [--json] [--trace FILE] [--waves FILE]``
+
+* ``--engine iss`` (default): :class:`scomp.iss.Iss` with the DE2/AmigoBot
+  :class:`scomp.devices.Board` on its IO bus.
+* ``--engine rtl``: ``tb.run_rtl.run_program(words, max_cycles, clk_hz,
+  switches, waves)`` (the GHDL model of the whole board), imported only then.
+
+``--json`` prints one line: ``{"pc", "ac", "cycles", "instructions",
+"halted", "memory": [1024 words], "board": {"lcd": [line1, line2], "hex":
+HEX7..HEX0, "ledr", "ledg"}}``.  Without it, a short summary for a person.
+
+Trace format (``--trace FILE``, ISS only): one line per executed instruction,
+five fields separated by spaces::
+
+    <start cycle, decimal, 10 wide> <PC, 3 hex> <IR, 4 hex> <AC after, 4 hex>  <disassembly>
+             0 000 5C05 0005  LOADI 5
+
+The start cycle is the clock of the instruction's FETCH (cycle 0 is the first
+FETCH after reset); the disassembly re-assembles to IR (``scomp.disasm``).
+The file is written to a temp file and renamed when the run ends.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from scomp.errors import UserError
+
+
+def load_program(path: str | Path) -> list[int]:
+    """The 1024 memory words of a ``.asm`` (assembled) or ``.mif`` file."""
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix == ".mif":
+        from scomp.mif import read_mif
+        return read_mif(p)
+    if suffix in (".asm", ".s", ".scasm"):
+        from scomp.asm import assemble_file
+        return assemble_file(p).words
+    raise UserError(f"{path}: not a program (give a .asm source or a .mif image)")
+
+
+def run_iss(words: list[int], max_cycles: int, clk_hz: int = 100_000, switches: int = 0,
+            trace: str | Path | None = None) -> dict:
+    """Run on the ISS from reset; the result dict of ``scomp run --json``."""
+    from scomp.devices import Board
+    from scomp.iss import Iss
+
+    board = Board(clk_hz=clk_hz, switches=switches)
+    cpu = Iss(words, board)
+    if trace is None:
+        cpu.run(max_cycles)
+    else:
+        _run_traced(cpu, max_cycles, Path(trace))
+    return {
+        "pc": cpu.pc,
+        "ac": cpu.ac,
+        "cycles": cpu.cycles,
+        "instructions": cpu.instructions,
+        "halted": cpu.halted,
+        "memory": list(cpu.mem),
+        "board": board.view(),
+    }
+
+
+def _run_traced(cpu, max_cycles: int, path: Path) -> None:
+    from scomp.disasm import disassemble
+
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent if str(path.parent) else ".")
+    except OSError as e:
+        raise UserError(f"{path}: cannot write the trace: {e.strerror or e}") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            cache: dict[int, str] = {}
+            write = f.write
+            while not cpu.halted and cpu.cycles < max_cycles:
+                start, pc = cpu.cycles, cpu.pc
+                cpu.step()
+                ir = cpu.ir
+                text = cache.get(ir)
+                if text is None:
+                    text = cache[ir] = disassemble(ir)
+                write(f"{start:10d} {pc:03X} {ir:04X} {cpu.ac:04X}  {text}\n")
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def _run_rtl(words: list[int], args) -> dict:
+    try:
+        from tb.run_rtl import run_program
+    except ImportError as e:
+        raise UserError(f"the RTL engine is not available ({e}); use --engine iss") from None
+    return run_program(words=words, max_cycles=args.max_cycles, clk_hz=args.clk_hz,
+                       switches=args.switches, waves=getattr(args, "waves", None))
+
+
+def _summary(res: dict, program: str, engine: str, clk_hz: int, max_cycles: int) -> str:
+    state = "halted" if res.get("halted") else f"did not halt within --max-cycles {max_cycles}"
+    secs = res["cycles"] / clk_hz if clk_hz else 0.0
+    lines = [
+        f"{program} ({engine}): {state} after {res['instructions']} instructions, "
+        f"{res['cycles']} cycles ({secs:.6g} s at {clk_hz} Hz)",
+        f"  PC={res['pc']:03X}  AC={res['ac']:04X} ({res['ac'] - 0x10000 if res['ac'] & 0x8000 else res['ac']})",
+    ]
+    board = res.get("board")
+    if board:
+        lcd = board.get("lcd", ["", ""])
+        lines.append(f"  LCD |{lcd[0]}|{lcd[1]}|  HEX7..0 {board.get('hex', '')}  "
+                     f"LEDR {board.get('ledr', 0):04X}  LEDG {board.get('ledg', 0):02X}")
+    return "\n".join(lines)
+
+
+def cli_run(args) -> int:
+    if args.max_cycles < 0:
+        raise UserError(f"--max-cycles {args.max_cycles}: must be 0 or more")
+    if not 0 <= args.switches <= 0xFFFF:
+        raise UserError(f"--switches {args.switches:#x}: the switch word is 16 bits (0..0xFFFF)")
+    if args.clk_hz <= 0 or args.clk_hz % 10:
+        raise UserError(f"--clk-hz {args.clk_hz}: must be a positive multiple of 10 (the 10 Hz TIMER)")
+    words = load_program(args.program)
+    if args.engine == "rtl":
+        if args.trace:
+            raise UserError("--trace is only available with --engine iss")
+        res = _run_rtl(words, args)
+    else:
+        res = run_iss(words, args.max_cycles, args.clk_hz, args.switches, args.trace)
+    if args.json:
+        print(json.dumps(res, separators=(",", ":")))
+    else:
+        print(_summary(res, args.program, args.engine, args.clk_hz, args.max_cycles))
+    return 0
