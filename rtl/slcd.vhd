@@ -1,0 +1,254 @@
+-- LCD controller (SLCD) for the DE2's HD44780-compatible 16x2 module: initialises it,
+-- then keeps rewriting the text: the word of the last OUT as 4 hex digits (LCD, 0x06)
+-- or, in ASCII_EN mode (LCDA, 0x08), a 4-letter word for a state code.
+-- Runs from a ~10 kHz clock enable divided from CLK_HZ; LCD_FAST_SIM shortens every wait.
+library ieee;
+use ieee.std_logic_1164.all;
+use ieee.numeric_std.all;
+
+entity slcd is
+  generic (
+    CLK_HZ       : positive := 100_000;
+    LCD_FAST_SIM : boolean  := false   -- simulation shortcut: a tick every clock, minimal waits
+  );
+  port (
+    clk_i      : in  std_logic;
+    rstn_i     : in  std_logic;                      -- synchronous, active low: word 0, hex mode, LCD re-powered
+    io_write_i : in  std_logic;                      -- high for OUT
+    io_data_i  : in  std_logic_vector(15 downto 0);  -- the bus (OUT data)
+    cs_lcd_i   : in  std_logic;                      -- LCD (0x06): hex mode
+    cs_lcda_i  : in  std_logic;                      -- LCDA (0x08): ASCII_EN mode
+    lcd_on_o   : out std_logic;                      -- module power, '0' during reset
+    lcd_rs_o   : out std_logic;                      -- 0 = command, 1 = data
+    lcd_rw_o   : out std_logic;                      -- tied low (write only)
+    lcd_en_o   : out std_logic;                      -- E: the module latches on its falling edge
+    lcd_data_o : out std_logic_vector(7 downto 0);
+    frame_o    : out std_logic                       -- one clock after each full rewrite of both lines
+  );
+end entity slcd;
+
+architecture rtl of slcd is
+  -- the slow clock enable: about 10 kHz (every clock in the simulation shortcut)
+  function tick_clocks return positive is
+  begin
+    if LCD_FAST_SIM then
+      return 1;
+    end if;
+    return maximum(1, CLK_HZ / 10_000);
+  end function tick_clocks;
+
+  constant TICK_CLOCKS_c : positive := tick_clocks;
+  constant CLOCK_NS_c    : natural  := 1_000_000_000 / CLK_HZ;     -- rounded down: waits come out longer
+  constant TICK_NS_c     : positive := maximum(1, TICK_CLOCKS_c * CLOCK_NS_c);
+
+  -- ticks to wait for `ns` (the faithful timing) or 0 in the simulation shortcut
+  function wait_ticks(ns : natural) return natural is
+  begin
+    if LCD_FAST_SIM then
+      return 0;
+    end if;
+    return (ns + TICK_NS_c - 1) / TICK_NS_c;
+  end function wait_ticks;
+
+  -- Waits, with margin over the datasheet's minimums (15 ms, 4.1 ms, 100 us, 1.52 ms, 37 us).
+  -- A write is SETUP, PULSE (E high), HOLD: one tick each; the extra wait follows HOLD,
+  -- so a command has at least 2 ticks (HOLD + next SETUP) before the next E rise.
+  constant POWER_ON_TICKS_c : natural := maximum(1, wait_ticks(20_000_000));
+  constant TWO_TICKS_NS_c   : natural := 2 * TICK_NS_c;
+
+  function extra_ticks(ns : natural) return natural is
+  begin
+    if ns <= TWO_TICKS_NS_c then
+      return 0;
+    end if;
+    return wait_ticks(ns - TWO_TICKS_NS_c);
+  end function extra_ticks;
+
+  constant WAIT_FSET1_c : natural := extra_ticks(5_000_000);  -- after the 1st function set (>= 4.1 ms)
+  constant WAIT_FSET2_c : natural := extra_ticks(200_000);    -- after the 2nd (>= 100 us)
+  constant WAIT_CLEAR_c : natural := extra_ticks(2_000_000);  -- clear display (>= 1.52 ms)
+  constant WAIT_CMD_c   : natural := extra_ticks(50_000);     -- everything else (>= 37 us)
+
+  constant INIT_STEPS_c  : natural := 8;
+  constant FRAME_STEPS_c : natural := 34;  -- set address, 16 characters, set address, 16 characters
+  constant LAST_STEP_c   : natural := INIT_STEPS_c + FRAME_STEPS_c - 1;
+
+  type phase_t is (POWER_WAIT, SETUP, PULSE, HOLD, EXTRA_WAIT);
+
+  signal tick_count  : natural range 0 to TICK_CLOCKS_c - 1 := 0;
+  signal tick        : boolean := false;
+  signal phase       : phase_t := POWER_WAIT;
+  signal step        : natural range 0 to LAST_STEP_c := 0;
+  signal wait_count  : natural range 0 to 1_000_000 := 0;
+  signal word        : std_logic_vector(15 downto 0) := (others => '0');
+  signal ascii_mode  : boolean := false;
+  signal powered     : std_logic := '0';
+  signal rs          : std_logic := '0';
+  signal en          : std_logic := '0';
+  signal data        : std_logic_vector(7 downto 0) := (others => '0');
+  signal frame       : std_logic := '0';
+
+  subtype char_t is std_logic_vector(7 downto 0);
+
+  function ascii(c : character) return char_t is
+  begin
+    return std_logic_vector(to_unsigned(character'pos(c), 8));
+  end function ascii;
+
+  function hex_char(nibble : std_logic_vector(3 downto 0)) return char_t is
+    variable n_v : natural range 0 to 15;
+  begin
+    n_v := to_integer(unsigned(to_01(nibble)));
+    if n_v < 10 then
+      return std_logic_vector(to_unsigned(16#30# + n_v, 8));
+    end if;
+    return std_logic_vector(to_unsigned(16#41# + n_v - 10, 8));
+  end function hex_char;
+
+  constant STATE_WORDS_c : string(1 to 40) :=
+    "RDY!" & "KEY2" & "LEFT" & "RGHT" & "FRWD" & "ITRN" & "ADJO" & "ADJI" & "DONE" & "STOP";
+
+  -- character `pos` (0..3) of the 4-character text for `w`
+  function text_char(w : std_logic_vector(15 downto 0); ascii_en : boolean; pos : natural) return char_t is
+    variable code_v : natural;
+  begin
+    if not ascii_en then
+      return hex_char(w(15 - 4 * pos downto 12 - 4 * pos));
+    end if;
+    code_v := to_integer(unsigned(to_01(w)));
+    if code_v <= 9 then
+      return ascii(STATE_WORDS_c(4 * code_v + pos + 1));
+    end if;
+    if pos = 0 then
+      return ascii('?');
+    end if;
+    return hex_char(w(15 - 4 * pos downto 12 - 4 * pos));   -- '?' and the low 3 hex digits
+  end function text_char;
+
+  -- one LCD write of the program: init commands, then the frame
+  procedure step_write(s : natural; w : std_logic_vector(15 downto 0); ascii_en : boolean;
+                       rs_v : out std_logic; data_v : out char_t; extra_v : out natural) is
+    variable col_v : natural;
+  begin
+    rs_v    := '0';
+    extra_v := WAIT_CMD_c;
+    case s is
+      when 0      => data_v := x"38"; extra_v := WAIT_FSET1_c;  -- function set: 8 bits, 2 lines, 5x8
+      when 1      => data_v := x"38"; extra_v := WAIT_FSET2_c;
+      when 2      => data_v := x"38";
+      when 3      => data_v := x"38";
+      when 4      => data_v := x"08";                           -- display off
+      when 5      => data_v := x"01"; extra_v := WAIT_CLEAR_c;  -- clear display
+      when 6      => data_v := x"0C";                           -- display on, no cursor, no blink
+      when 7      => data_v := x"06";                           -- entry mode: increment, no shift
+      when 8      => data_v := x"80";                           -- DDRAM address 0x00 (line 1)
+      when 25     => data_v := x"C0";                           -- DDRAM address 0x40 (line 2)
+      when others =>
+        rs_v := '1';
+        if s < 25 then
+          col_v := s - 9;
+        else
+          col_v := 16;                                          -- line 2: spaces
+        end if;
+        if col_v < 4 then
+          data_v := text_char(w, ascii_en, col_v);
+        else
+          data_v := ascii(' ');
+        end if;
+    end case;
+  end procedure step_write;
+begin
+  assert CLK_HZ <= 1_000_000_000 report "slcd: CLK_HZ above 1 GHz" severity failure;
+
+  clock_enable_10khz : process (clk_i)
+  begin
+    if rising_edge(clk_i) then
+      if rstn_i = '0' or tick_count = TICK_CLOCKS_c - 1 then
+        tick_count <= 0;
+      else
+        tick_count <= tick_count + 1;
+      end if;
+    end if;
+  end process clock_enable_10khz;
+  tick <= tick_count = TICK_CLOCKS_c - 1;
+
+  word_register : process (clk_i)
+  begin
+    if rising_edge(clk_i) then
+      if rstn_i = '0' then
+        word       <= (others => '0');
+        ascii_mode <= false;
+      elsif io_write_i = '1' and (cs_lcd_i = '1' or cs_lcda_i = '1') then
+        word       <= to_01(io_data_i);
+        ascii_mode <= cs_lcda_i = '1';
+      end if;
+    end if;
+  end process word_register;
+
+  lcd_sequencer : process (clk_i)
+    variable rs_v    : std_logic;
+    variable data_v  : char_t;
+    variable extra_v : natural;
+  begin
+    if rising_edge(clk_i) then
+      frame <= '0';
+      if rstn_i = '0' then
+        powered    <= '0';
+        phase      <= POWER_WAIT;
+        step       <= 0;
+        wait_count <= POWER_ON_TICKS_c;
+        rs         <= '0';
+        en         <= '0';
+        data       <= (others => '0');
+      else
+        powered <= '1';
+        if tick then
+          case phase is
+            when POWER_WAIT =>
+              if wait_count <= 1 then
+                phase <= SETUP;
+              else
+                wait_count <= wait_count - 1;
+              end if;
+            when SETUP =>                     -- RS and D settle while E is low
+              step_write(step, word, ascii_mode, rs_v, data_v, extra_v);
+              rs         <= rs_v;
+              data       <= data_v;
+              wait_count <= extra_v;
+              phase      <= PULSE;
+            when PULSE =>
+              en    <= '1';
+              phase <= HOLD;
+            when HOLD =>                      -- E falls: the module latches; RS and D held
+              en <= '0';
+              if wait_count = 0 then
+                phase <= SETUP;
+              else
+                phase <= EXTRA_WAIT;
+              end if;
+              if step = LAST_STEP_c then
+                step  <= INIT_STEPS_c;
+                frame <= '1';
+              else
+                step <= step + 1;
+              end if;
+            when EXTRA_WAIT =>
+              if wait_count <= 1 then
+                phase <= SETUP;
+              end if;
+              if wait_count > 0 then
+                wait_count <= wait_count - 1;
+              end if;
+          end case;
+        end if;
+      end if;
+    end if;
+  end process lcd_sequencer;
+
+  lcd_on_o   <= powered;
+  lcd_rs_o   <= rs;
+  lcd_rw_o   <= '0';
+  lcd_en_o   <= en;
+  lcd_data_o <= data;
+  frame_o    <= frame;
+end architecture rtl;
