@@ -1,0 +1,233 @@
+"""The robot description file (``amigobot.toml``): load, check, and hold it.
+
+Every plant parameter lives in that one TOML file; this module only knows its
+shape.  A bad file is refused with :class:`scomp.errors.UserError` naming the
+file and the key (``robot.toml: [drive] accel_mm_s2: ...``).
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from scomp.errors import UserError
+
+DEFAULT_ROBOT_FILE = Path(__file__).with_name("amigobot.toml")
+
+
+@dataclass(frozen=True)
+class Body:
+    length_cm: float
+    width_cm: float
+    front_cm: float
+    rear_cm: float
+    chamfer_cm: float
+
+    def outline_mm(self) -> list[tuple[float, float]]:
+        """The octagon's corners in the robot frame (mm), counter-clockwise."""
+        f, r = self.front_cm * 10, -self.rear_cm * 10
+        h, c = self.width_cm * 5, self.chamfer_cm * 10
+        return [(f, -h + c), (f, h - c), (f - c, h), (r + c, h),
+                (r, h - c), (r, -h + c), (r + c, -h), (f - c, -h)]
+
+
+@dataclass(frozen=True)
+class Drive:
+    wheel_diameter_cm: float
+    counts_per_rev: int
+    track_cm: float
+    command_max: int
+    speed_max_mm_s: float
+    accel_mm_s2: float
+    decel_mm_s2: float
+    initial_lpos: int
+    initial_rpos: int
+
+    @property
+    def counts_per_mm(self) -> float:
+        return self.counts_per_rev / (math.pi * self.wheel_diameter_cm * 10)
+
+    @property
+    def mm_s_per_unit(self) -> float:
+        """Wheel speed (mm/s) of one velocity-command unit."""
+        return self.speed_max_mm_s / self.command_max
+
+
+@dataclass(frozen=True)
+class Transducer:
+    x_mm: float
+    y_mm: float
+    heading_deg: float
+
+
+@dataclass(frozen=True)
+class SonarPreset:
+    name: str
+    cone_deg: float
+    rays: int
+    specular_cutoff_deg: float
+    noise_mm: float
+    noise_frac: float
+
+
+@dataclass(frozen=True)
+class Sonar:
+    max_range_mm: float
+    min_range_mm: float
+    ping_s: float
+    preset: str
+    transducers: tuple[Transducer, ...]
+    presets: dict[str, SonarPreset]
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    path: Path
+    body: Body
+    drive: Drive
+    sonar: Sonar
+    step_s: float
+
+    def preset(self, name: str | None) -> SonarPreset:
+        """The named sonar preset (None = the file's default), or a UserError."""
+        name = name or self.sonar.preset
+        try:
+            return self.sonar.presets[name]
+        except KeyError:
+            known = ", ".join(sorted(self.sonar.presets))
+            raise UserError(f"{self.path}: [sonar.presets]: unknown sonar preset {name!r} "
+                            f"(the file defines: {known})") from None
+
+
+# ---------------------------------------------------------------- checking
+Check = Callable[[Any], str | None]
+
+
+def _num(lo: float | None = None, hi: float | None = None, *, lo_open: bool = False) -> Check:
+    def check(v: Any) -> str | None:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            return f"must be a number, not {type(v).__name__} {v!r}"
+        if not math.isfinite(v):
+            return f"must be finite, not {v!r}"
+        if lo is not None and (v <= lo if lo_open else v < lo):
+            return f"must be {'>' if lo_open else '>='} {lo}, not {v!r}"
+        if hi is not None and v > hi:
+            return f"must be <= {hi}, not {v!r}"
+        return None
+    return check
+
+
+def _int(lo: int | None = None, hi: int | None = None) -> Check:
+    def check(v: Any) -> str | None:
+        if isinstance(v, bool) or not isinstance(v, int):
+            return f"must be an integer, not {type(v).__name__} {v!r}"
+        if lo is not None and v < lo:
+            return f"must be >= {lo}, not {v!r}"
+        if hi is not None and v > hi:
+            return f"must be <= {hi}, not {v!r}"
+        return None
+    return check
+
+
+def _str(v: Any) -> str | None:
+    return None if isinstance(v, str) else f"must be a string, not {type(v).__name__} {v!r}"
+
+
+POS = _num(0, lo_open=True)
+_SCHEMA: dict[str, dict[str, Check]] = {
+    "body": {"length_cm": POS, "width_cm": POS, "front_cm": POS, "rear_cm": POS,
+             "chamfer_cm": _num(0)},
+    "drive": {"wheel_diameter_cm": POS, "counts_per_rev": _int(1), "track_cm": POS,
+              "command_max": _int(1, 32767), "speed_max_mm_s": POS, "accel_mm_s2": POS,
+              "decel_mm_s2": POS, "initial_lpos": _int(0, 2**32 - 1),
+              "initial_rpos": _int(0, 2**32 - 1)},
+    "sonar": {"max_range_mm": _num(1, 65534), "min_range_mm": _num(0), "ping_s": POS,
+              "preset": _str},
+    "sim": {"step_s": _num(0, 0.005, lo_open=True)},
+}
+_TRANSDUCER: dict[str, Check] = {"x_mm": _num(), "y_mm": _num(), "heading_deg": _num(-360, 360)}
+_PRESET: dict[str, Check] = {"cone_deg": _num(0, 180), "rays": _int(1, 1000),
+                             "specular_cutoff_deg": _num(0, 90, lo_open=True),
+                             "noise_mm": _num(0), "noise_frac": _num(0, 1)}
+
+
+def _table(path: Path, where: str, raw: Any, schema: dict[str, Check],
+           extra: tuple[str, ...] = ()) -> dict[str, Any]:
+    """Check one table against its schema: every key present, none unknown."""
+    if not isinstance(raw, dict):
+        raise UserError(f"{path}: {where}: must be a table")
+    for key in raw:
+        if key not in schema and key not in extra:
+            known = ", ".join(list(schema) + list(extra))
+            raise UserError(f"{path}: {where} {key}: unknown key (known: {known})")
+    for key, check in schema.items():
+        if key not in raw:
+            raise UserError(f"{path}: {where} {key}: missing key")
+        problem = check(raw[key])
+        if problem:
+            raise UserError(f"{path}: {where} {key}: {problem}")
+    return {k: raw[k] for k in schema}
+
+
+def load_robot(path: str | Path | None = None) -> RobotConfig:
+    """Load and check a robot description file (default: the shipped amigobot.toml)."""
+    path = Path(path) if path is not None else DEFAULT_ROBOT_FILE
+    try:
+        with open(path, "rb") as f:
+            raw = tomllib.load(f)
+    except FileNotFoundError:
+        raise UserError(f"{path}: no such robot description file") from None
+    except OSError as e:
+        raise UserError(f"{path}: cannot read: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise UserError(f"{path}: not valid TOML: {e}") from None
+
+    for key in raw:
+        if key not in _SCHEMA:
+            raise UserError(f"{path}: [{key}]: unknown table (known: {', '.join(_SCHEMA)})")
+    for key in _SCHEMA:
+        if key not in raw:
+            raise UserError(f"{path}: [{key}]: missing table")
+
+    body = Body(**{k: float(v) for k, v in _table(path, "[body]", raw["body"], _SCHEMA["body"]).items()})
+    b_ok = body.front_cm + body.rear_cm
+    if abs(b_ok - body.length_cm) > 1e-6:
+        raise UserError(f"{path}: [body] length_cm: {body.length_cm} is not front_cm + rear_cm "
+                        f"= {b_ok:g}")
+    if 2 * body.chamfer_cm >= min(body.width_cm, body.length_cm):
+        raise UserError(f"{path}: [body] chamfer_cm: {body.chamfer_cm} is too large for the body")
+
+    d = _table(path, "[drive]", raw["drive"], _SCHEMA["drive"])
+    drive = Drive(**{k: (v if k in ("counts_per_rev", "command_max", "initial_lpos", "initial_rpos")
+                         else float(v)) for k, v in d.items()})
+
+    s_raw = raw["sonar"]
+    s = _table(path, "[sonar]", s_raw, _SCHEMA["sonar"], extra=("transducers", "presets"))
+    if s["min_range_mm"] >= s["max_range_mm"]:
+        raise UserError(f"{path}: [sonar] min_range_mm: must be below max_range_mm")
+    tr = s_raw.get("transducers")
+    if not isinstance(tr, list) or len(tr) != 8:
+        raise UserError(f"{path}: [sonar] transducers: must be a list of 8 poses "
+                        f"{{x_mm, y_mm, heading_deg}}")
+    transducers = tuple(Transducer(**{k: float(v) for k, v in
+                                      _table(path, f"[sonar] transducers[{i}]", t, _TRANSDUCER).items()})
+                        for i, t in enumerate(tr))
+    pr = s_raw.get("presets")
+    if not isinstance(pr, dict) or not pr:
+        raise UserError(f"{path}: [sonar.presets]: missing (at least one preset is needed)")
+    presets: dict[str, SonarPreset] = {}
+    for name, p in pr.items():
+        v = _table(path, f"[sonar.presets.{name}]", p, _PRESET)
+        presets[name] = SonarPreset(name=name, cone_deg=float(v["cone_deg"]), rays=v["rays"],
+                                    specular_cutoff_deg=float(v["specular_cutoff_deg"]),
+                                    noise_mm=float(v["noise_mm"]), noise_frac=float(v["noise_frac"]))
+    if s["preset"] not in presets:
+        raise UserError(f"{path}: [sonar] preset: {s['preset']!r} is not one of the presets "
+                        f"({', '.join(presets)})")
+    sonar = Sonar(max_range_mm=float(s["max_range_mm"]), min_range_mm=float(s["min_range_mm"]),
+                  ping_s=float(s["ping_s"]), preset=s["preset"], transducers=transducers,
+                  presets=presets)
+    sim = _table(path, "[sim]", raw["sim"], _SCHEMA["sim"])
+    return RobotConfig(path=path, body=body, drive=drive, sonar=sonar, step_s=float(sim["step_s"]))

@@ -1,0 +1,307 @@
+"""Course files (TOML, the format of shared/spec/cosim.md): load and check.
+
+A course is a set of thin walls (polylines, cm) and one or more runs, each
+following one wall on one side of the robot.  Everything wrong with a file is
+reported before any simulation starts, as a :class:`scomp.errors.UserError`
+naming the file and the key (``demo.toml: runs[1] ("Left Wall").follow: ...``).
+"""
+from __future__ import annotations
+
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robot_model.config import RobotConfig, load_robot
+from scomp.errors import UserError
+from robot_model.geometry import polygon_hits_walls, transform
+
+COURSES_DIR = Path(__file__).resolve().parent.parent / "courses"
+
+DEFAULTS = {"wall_distance_cm": 20.0, "tolerance_cm": 5.0, "corner_margin_cm": 30.0,
+            "time_limit_s": 300.0}
+# A start pose further than this outside the bounding box of all walls is "off the course".
+OFF_COURSE_MARGIN_CM = 100.0
+SIDES = ("left", "right")
+TOP_KEYS = {"name", "description", "walls", "runs", *DEFAULTS}
+WALL_KEYS = {"id", "points_cm"}
+RUN_KEYS = {"name", "side", "follow", "start", "switches", *DEFAULTS}
+START_KEYS = {"x_cm", "y_cm", "heading_deg"}
+
+
+@dataclass(frozen=True)
+class Wall:
+    index: int
+    id: str | None
+    points_cm: np.ndarray              # (N, 2)
+
+    @property
+    def label(self) -> str:
+        """How messages name the wall: its id, or ``#index``."""
+        return self.id if self.id is not None else f"#{self.index}"
+
+    def segments_cm(self) -> np.ndarray:
+        p = self.points_cm
+        return np.hstack([p[:-1], p[1:]])
+
+
+@dataclass(frozen=True)
+class Start:
+    x_cm: float
+    y_cm: float
+    heading_deg: float
+
+
+@dataclass(frozen=True)
+class Run:
+    index: int
+    name: str
+    side: str                          # "left" | "right": where the followed wall is
+    follow: int                        # index of the followed wall
+    start: Start
+    switches: int | None
+    wall_distance_cm: float
+    tolerance_cm: float
+    corner_margin_cm: float
+    time_limit_s: float
+
+    @property
+    def side_sensor(self) -> int:
+        """The side sonar whose distance is scored: 5 for a right wall, 0 for a left."""
+        return 5 if self.side == "right" else 0
+
+    @property
+    def safe_name(self) -> str:
+        return safe_name(self.name)
+
+
+@dataclass(frozen=True)
+class Course:
+    path: Path
+    name: str
+    description: str
+    wall_distance_cm: float
+    tolerance_cm: float
+    corner_margin_cm: float
+    time_limit_s: float
+    walls: tuple[Wall, ...]
+    runs: tuple[Run, ...]
+    segment_wall: np.ndarray = field(repr=False)   # (S,) wall index of each segment
+
+    def segments_cm(self) -> np.ndarray:
+        """All wall segments, ``(S, 4)`` cm, in wall order."""
+        return np.vstack([w.segments_cm() for w in self.walls])
+
+    def segments_mm(self) -> np.ndarray:
+        return self.segments_cm() * 10.0
+
+    def run(self, name: str) -> Run:
+        for r in self.runs:
+            if r.name == name:
+                return r
+        names = ", ".join(repr(r.name) for r in self.runs)
+        raise UserError(f"{self.path}: no run named {name!r} (runs: {names})")
+
+    @property
+    def safe_name(self) -> str:
+        return safe_name(self.name)
+
+
+def safe_name(name: str) -> str:
+    """A run or course name as a file-system-safe folder name ("Right Wall" -> "Right_Wall")."""
+    s = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._")
+    return s or "run"
+
+
+# ------------------------------------------------------------------ checks
+def _is_num(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+class _Checker:
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def fail(self, key: str, msg: str) -> UserError:
+        return UserError(f"{self.path}: {key}: {msg}")
+
+    def number(self, key: str, v: Any, *, positive: bool = False, nonneg: bool = False) -> float:
+        if not _is_num(v):
+            raise self.fail(key, f"must be a number, not {type(v).__name__} {v!r}")
+        if positive and v <= 0:
+            raise self.fail(key, f"must be > 0, not {v!r}")
+        if nonneg and v < 0:
+            raise self.fail(key, f"must be >= 0, not {v!r}")
+        return float(v)
+
+
+def _defaults(c: _Checker, key: str, table: dict, base: dict[str, float]) -> dict[str, float]:
+    out = dict(base)
+    for k in DEFAULTS:
+        if k in table:
+            out[k] = c.number(f"{key}{k}", table[k], positive=(k != "corner_margin_cm"),
+                              nonneg=(k == "corner_margin_cm"))
+    return out
+
+
+def course_path(name_or_path: str | Path) -> Path:
+    """A course name in ``courses/`` (``demo``) or a path to a TOML file."""
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.exists() or "/" in str(name_or_path):
+        if not p.is_file():
+            raise UserError(f"{p}: no such course file")
+        return p
+    q = COURSES_DIR / f"{name_or_path}.toml"
+    if not q.is_file():
+        known = ", ".join(sorted(f.stem for f in COURSES_DIR.glob("*.toml")))
+        raise UserError(f"no course named {name_or_path!r} (courses/: {known}; or give a path)")
+    return q
+
+
+def load_course(name_or_path: str | Path, robot: RobotConfig | None = None) -> Course:
+    """Load and check a course.  ``robot`` gives the body used to check the
+    start poses (default: the shipped robot description)."""
+    path = course_path(name_or_path)
+    c = _Checker(path)
+    try:
+        with open(path, "rb") as f:
+            raw = tomllib.load(f)
+    except OSError as e:
+        raise UserError(f"{path}: cannot read: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise UserError(f"{path}: not valid TOML: {e}") from None
+
+    for k in raw:
+        if k not in TOP_KEYS:
+            raise c.fail(k, f"unknown key (known: {', '.join(sorted(TOP_KEYS))})")
+    name = raw.get("name", path.stem)
+    if not isinstance(name, str) or not name.strip():
+        raise c.fail("name", f"must be a non-empty string, not {name!r}")
+    desc = raw.get("description", "")
+    if not isinstance(desc, str):
+        raise c.fail("description", "must be a string")
+    base = _defaults(c, "", raw, DEFAULTS)
+
+    # ---- walls
+    if "walls" not in raw:
+        raise c.fail("walls", "missing key (at least one [[walls]] table is needed)")
+    if not isinstance(raw["walls"], list) or not raw["walls"]:
+        raise c.fail("walls", "must be a non-empty array of [[walls]] tables")
+    walls: list[Wall] = []
+    ids: dict[str, int] = {}
+    for i, w in enumerate(raw["walls"]):
+        key = f"walls[{i}]"
+        if not isinstance(w, dict):
+            raise c.fail(key, "must be a table")
+        for k in w:
+            if k not in WALL_KEYS:
+                raise c.fail(f"{key}.{k}", f"unknown key (known: {', '.join(sorted(WALL_KEYS))})")
+        wid = w.get("id")
+        if wid is not None:
+            if not isinstance(wid, str) or not wid:
+                raise c.fail(f"{key}.id", f"must be a non-empty string, not {wid!r}")
+            if wid in ids:
+                raise c.fail(f"{key}.id", f"{wid!r} is already the id of walls[{ids[wid]}]")
+            ids[wid] = i
+        if "points_cm" not in w:
+            raise c.fail(f"{key}.points_cm", "missing key")
+        pts = w["points_cm"]
+        if not isinstance(pts, list) or len(pts) < 2:
+            raise c.fail(f"{key}.points_cm", "must be a list of at least 2 points [x, y]")
+        arr = []
+        for j, p in enumerate(pts):
+            if not (isinstance(p, list) and len(p) == 2 and all(_is_num(v) for v in p)):
+                raise c.fail(f"{key}.points_cm[{j}]", f"must be a point [x, y] of two numbers, not {p!r}")
+            if arr and arr[-1] == [float(p[0]), float(p[1])]:
+                raise c.fail(f"{key}.points_cm[{j}]", "repeats the point before it (zero-length segment)")
+            arr.append([float(p[0]), float(p[1])])
+        walls.append(Wall(index=i, id=wid, points_cm=np.array(arr)))
+    seg_wall = np.concatenate([np.full(len(w.points_cm) - 1, w.index) for w in walls])
+    segs = np.vstack([w.segments_cm() for w in walls])
+
+    # ---- runs
+    if "runs" not in raw:
+        raise c.fail("runs", "missing key (at least one [[runs]] table is needed)")
+    if not isinstance(raw["runs"], list) or not raw["runs"]:
+        raise c.fail("runs", "must be a non-empty array of [[runs]] tables")
+    robot = robot or load_robot()
+    outline_cm = np.asarray(robot.body.outline_mm()) / 10.0
+    lo = segs.reshape(-1, 2).min(axis=0) - OFF_COURSE_MARGIN_CM
+    hi = segs.reshape(-1, 2).max(axis=0) + OFF_COURSE_MARGIN_CM
+    runs: list[Run] = []
+    names: dict[str, int] = {}
+    safe: dict[str, int] = {}
+    for i, r in enumerate(raw["runs"]):
+        key = f"runs[{i}]"
+        if not isinstance(r, dict):
+            raise c.fail(key, "must be a table")
+        rname = r.get("name")
+        if isinstance(rname, str) and rname:
+            key = f"runs[{i}] ({rname!r})"
+        for k in r:
+            if k not in RUN_KEYS:
+                raise c.fail(f"{key}.{k}", f"unknown key (known: {', '.join(sorted(RUN_KEYS))})")
+        for k in ("name", "side", "follow", "start"):
+            if k not in r:
+                raise c.fail(f"{key}.{k}", "missing key")
+        if not isinstance(rname, str) or not rname.strip():
+            raise c.fail(f"{key}.name", f"must be a non-empty string, not {rname!r}")
+        if rname in names:
+            raise c.fail(f"{key}.name", f"runs[{names[rname]}] has the same name")
+        names[rname] = i
+        sn = safe_name(rname)
+        if sn in safe:
+            raise c.fail(f"{key}.name", f"gives the same output folder {sn!r} as runs[{safe[sn]}]")
+        safe[sn] = i
+        side = r["side"]
+        if side not in SIDES:
+            raise c.fail(f"{key}.side", f"must be \"left\" or \"right\", not {side!r}")
+        fol = r["follow"]
+        if isinstance(fol, bool) or not isinstance(fol, (str, int)):
+            raise c.fail(f"{key}.follow", f"must be a wall id (string) or a 0-based wall index, not {fol!r}")
+        if isinstance(fol, str):
+            if fol not in ids:
+                known = ", ".join(repr(k) for k in ids) or "none"
+                raise c.fail(f"{key}.follow", f"unknown wall {fol!r} (wall ids: {known})")
+            follow = ids[fol]
+        else:
+            if not 0 <= fol < len(walls):
+                raise c.fail(f"{key}.follow", f"unknown wall index {fol} (walls 0..{len(walls) - 1})")
+            follow = fol
+        st = r["start"]
+        if not isinstance(st, dict):
+            raise c.fail(f"{key}.start", "must be a table {x_cm, y_cm, heading_deg}")
+        for k in st:
+            if k not in START_KEYS:
+                raise c.fail(f"{key}.start.{k}", f"unknown key (known: {', '.join(sorted(START_KEYS))})")
+        for k in sorted(START_KEYS):
+            if k not in st:
+                raise c.fail(f"{key}.start.{k}", "missing key")
+        start = Start(*(c.number(f"{key}.start.{k}", st[k]) for k in ("x_cm", "y_cm", "heading_deg")))
+        if not (lo[0] <= start.x_cm <= hi[0] and lo[1] <= start.y_cm <= hi[1]):
+            raise c.fail(f"{key}.start", f"({start.x_cm:g}, {start.y_cm:g}) is off the course "
+                         f"(more than {OFF_COURSE_MARGIN_CM:g} cm outside the walls' bounding box "
+                         f"x {lo[0] + OFF_COURSE_MARGIN_CM:g}..{hi[0] - OFF_COURSE_MARGIN_CM:g}, "
+                         f"y {lo[1] + OFF_COURSE_MARGIN_CM:g}..{hi[1] - OFF_COURSE_MARGIN_CM:g})")
+        body = transform(outline_cm, start.x_cm, start.y_cm, math.radians(start.heading_deg))
+        hits = polygon_hits_walls(body, segs)
+        if hits.any():
+            w = walls[int(seg_wall[np.flatnonzero(hits)[0]])]
+            raise c.fail(f"{key}.start", f"the robot's body at ({start.x_cm:g}, {start.y_cm:g}, "
+                         f"{start.heading_deg:g} deg) touches wall {w.label!r} (it needs "
+                         f"{robot.body.width_cm / 2:g} cm each side of its centre, "
+                         f"{robot.body.front_cm:g} cm ahead and {robot.body.rear_cm:g} cm behind)")
+        sw = r.get("switches")
+        if sw is not None and (isinstance(sw, bool) or not isinstance(sw, int) or not 0 <= sw <= 0xFFFF):
+            raise c.fail(f"{key}.switches", f"must be an integer 0..0xFFFF (SW15..SW0), not {sw!r}")
+        d = _defaults(c, f"{key}.", r, base)
+        runs.append(Run(index=i, name=rname, side=side, follow=follow, start=start, switches=sw,
+                        wall_distance_cm=d["wall_distance_cm"], tolerance_cm=d["tolerance_cm"],
+                        corner_margin_cm=d["corner_margin_cm"], time_limit_s=d["time_limit_s"]))
+
+    return Course(path=path, name=name, description=desc, walls=tuple(walls), runs=tuple(runs),
+                  segment_wall=seg_wall, **base)

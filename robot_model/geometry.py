@@ -1,0 +1,118 @@
+"""Plane geometry for the plant, vectorised with numpy.
+
+Walls are thin segments held as an ``(S, 4)`` array of ``[ax, ay, bx, by]``.
+Everything here is unit-agnostic (the plant uses mm, courses use cm).
+"""
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+EPS = 1e-12
+
+
+def polyline_segments(points: np.ndarray) -> np.ndarray:
+    """``(N, 2)`` polyline points -> ``(N - 1, 4)`` segments."""
+    p = np.asarray(points, dtype=float)
+    return np.hstack([p[:-1], p[1:]])
+
+
+def ray_cast(origins: np.ndarray, dirs: np.ndarray, segs: np.ndarray,
+             max_t: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
+    """Nearest wall hit of each ray: all rays x all segments at once.
+
+    ``origins``, ``dirs``: ``(R, 2)``, ``dirs`` of unit length.  Returns
+    ``(t, sin_grazing)``: the distance to the nearest segment each ray meets
+    (``inf`` if none within ``max_t``) and, for that hit, ``|sin|`` of the
+    angle between the ray and the wall, which is ``cos`` of the angle of
+    incidence against the wall's normal (1 = head-on, 0 = grazing).
+    """
+    R = origins.shape[0]
+    if segs.shape[0] == 0:
+        return np.full(R, math.inf), np.zeros(R)
+    a = segs[None, :, 0:2]
+    e = segs[None, :, 2:4] - a                      # (1, S, 2)
+    d = dirs[:, None, :]                            # (R, 1, 2)
+    w = a - origins[:, None, :]                     # (R, S, 2)
+    denom = d[..., 0] * e[..., 1] - d[..., 1] * e[..., 0]          # cross(d, e)
+    ok = np.abs(denom) > EPS
+    safe = np.where(ok, denom, 1.0)
+    t = (w[..., 0] * e[..., 1] - w[..., 1] * e[..., 0]) / safe     # cross(w, e) / cross(d, e)
+    s = (w[..., 0] * d[..., 1] - w[..., 1] * d[..., 0]) / safe     # cross(w, d) / cross(d, e)
+    hit = ok & (t >= 0.0) & (t <= max_t) & (s >= 0.0) & (s <= 1.0)
+    t = np.where(hit, t, math.inf)
+    j = np.argmin(t, axis=1)
+    rows = np.arange(R)
+    best = t[rows, j]
+    elen = np.hypot(e[0, j, 0], e[0, j, 1])
+    cos_inc = np.abs(denom[rows, j]) / np.where(elen > 0, elen, 1.0)
+    return best, np.where(np.isfinite(best), cos_inc, 0.0)
+
+
+def _orient(px, py, qx, qy, rx, ry):
+    return (qx - px) * (ry - py) - (qy - py) * (rx - px)
+
+
+def segments_intersect(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``(N, M)`` bool: does segment ``A[i]`` touch segment ``B[j]`` (ends included)."""
+    ax, ay, bx, by = (A[:, k, None] for k in range(4))
+    cx, cy, dx, dy = (B[None, :, k] for k in range(4))
+    o1 = _orient(ax, ay, bx, by, cx, cy)
+    o2 = _orient(ax, ay, bx, by, dx, dy)
+    o3 = _orient(cx, cy, dx, dy, ax, ay)
+    o4 = _orient(cx, cy, dx, dy, bx, by)
+    proper = (o1 * o2 <= 0) & (o3 * o4 <= 0)
+    collinear = (o1 == 0) & (o2 == 0)
+    overlap = ((np.minimum(ax, bx) <= np.maximum(cx, dx)) & (np.minimum(cx, dx) <= np.maximum(ax, bx))
+               & (np.minimum(ay, by) <= np.maximum(cy, dy)) & (np.minimum(cy, dy) <= np.maximum(ay, by)))
+    return proper & (~collinear | overlap)
+
+
+def points_in_convex(poly: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """``(P,)`` bool: is each point inside (or on) the counter-clockwise convex polygon."""
+    a = poly
+    b = np.roll(poly, -1, axis=0)
+    cross = ((b[None, :, 0] - a[None, :, 0]) * (pts[:, None, 1] - a[None, :, 1])
+             - (b[None, :, 1] - a[None, :, 1]) * (pts[:, None, 0] - a[None, :, 0]))
+    return np.all(cross >= 0, axis=1)
+
+
+def transform(local: np.ndarray, x: float, y: float, theta: float) -> np.ndarray:
+    """Robot-frame points ``(N, 2)`` -> world frame for the pose ``(x, y, theta)``."""
+    c, s = math.cos(theta), math.sin(theta)
+    out = np.empty_like(local, dtype=float)
+    out[:, 0] = x + c * local[:, 0] - s * local[:, 1]
+    out[:, 1] = y + s * local[:, 0] + c * local[:, 1]
+    return out
+
+
+def polygon_edges(poly: np.ndarray) -> np.ndarray:
+    """Closed polygon ``(N, 2)`` -> its ``(N, 4)`` edge segments."""
+    return np.hstack([poly, np.roll(poly, -1, axis=0)])
+
+
+def polygon_hits_walls(poly: np.ndarray, segs: np.ndarray) -> np.ndarray:
+    """``(S,)`` bool: which walls the convex polygon touches, counting a wall
+    that lies wholly inside it."""
+    if segs.shape[0] == 0:
+        return np.zeros(0, dtype=bool)
+    crossing = segments_intersect(polygon_edges(poly), segs).any(axis=0)
+    inside = points_in_convex(poly, segs[:, 0:2])
+    return crossing | inside
+
+
+def point_segment_distance(px: float, py: float, segs: np.ndarray) -> np.ndarray:
+    """``(S,)`` distance from the point to each segment."""
+    a = segs[:, 0:2]
+    e = segs[:, 2:4] - a
+    ee = np.einsum("ij,ij->i", e, e)
+    w = np.array([px, py]) - a
+    u = np.clip(np.einsum("ij,ij->i", w, e) / np.where(ee > 0, ee, 1.0), 0.0, 1.0)
+    d = w - u[:, None] * e
+    return np.hypot(d[:, 0], d[:, 1])
+
+
+def outline_array(outline: Sequence[tuple[float, float]]) -> np.ndarray:
+    return np.asarray(outline, dtype=float)

@@ -1,0 +1,243 @@
+"""Scoring a run from ground truth (the plant's pose), as shared/spec/cosim.md defines it.
+
+Sections are the followed wall's segments, in order.  Feed :meth:`Scorer.update`
+the true pose after every plant step; it says when the run has ended and why.
+
+Definitions, including where the spec is silent (docs/robot-model.md):
+
+* **Completed.** Section ``k`` is completed when the robot's centre has passed
+  its end.  For the last section (and between two sections in a straight
+  line) that is the centre's projection on the section's direction going
+  beyond the end point.  Where the wall turns, the "end" is the corner's
+  bisector: the line through the corner point halving the angle between the
+  two sections, crossed in the direction ``u_k + u_(k+1)``.  A robot that
+  follows an inside corner at 20 cm never gets past the end point along the
+  section (the next wall is in its way), so the plain projection could never
+  complete it; the bisector is crossed halfway round an outside corner and
+  during the turn at an inside one, and reduces to the plain rule for a straight
+  continuation.  The crossing only counts within ``REACH_CM`` of the end point
+  (a robot lost far away does not complete sections).  Sections complete only
+  in order; completeness is the share completed.
+* **Accuracy.** While section ``k`` is the current one (the first not
+  completed), every plant step is a sample: the perpendicular distance from
+  the side sonar (sensor 5 for a right wall, 0 for a left) to the section's
+  line, kept when that sonar's projection on the section lies at least
+  ``corner_margin_cm`` from both ends.  The section earns the bonus when it is
+  completed, has at least one sample, and every sample is within
+  ``wall_distance_cm +- tolerance_cm``.  Accuracy is the share of all sections
+  that earned it.
+* **Time.** From the start of the first plant step in which a wheel moved to
+  the end of the step in which the last section was completed.  For a run that
+  did not finish, the time from first motion to the end of the run.
+* **Outcome.** ``collision`` (the body touched a wall; checked first, and ends
+  the run), ``finished``, ``timeout`` (simulated time reached
+  ``time_limit_s``, counted from the start of the run), ``stalled`` (the
+  progress along the course, ``sum of completed section lengths + the
+  centre's projection on the current section`` clamped to it, has not grown by
+  ``STALL_PROGRESS_CM`` for ``STALL_S`` simulated seconds).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from robot_model.course import Course, Run
+
+REACH_CM = 100.0
+STALL_S = 30.0
+STALL_PROGRESS_CM = 1.0
+OUTCOMES = ("finished", "collision", "timeout", "stalled")
+
+
+@dataclass
+class SectionStats:
+    index: int
+    length_cm: float
+    completed: bool = False
+    t_completed: float | None = None
+    n: int = 0
+    total: float = 0.0
+    total_sq_err: float = 0.0
+    max_err: float = 0.0
+    min_cm: float = math.inf
+    max_cm: float = -math.inf
+
+    def add(self, d: float, target: float) -> None:
+        e = d - target
+        self.n += 1
+        self.total += d
+        self.total_sq_err += e * e
+        self.max_err = max(self.max_err, abs(e))
+        self.min_cm = min(self.min_cm, d)
+        self.max_cm = max(self.max_cm, d)
+
+    def accurate(self, tol: float) -> bool:
+        return self.completed and self.n > 0 and self.max_err <= tol + 1e-9
+
+    def as_dict(self, tol: float) -> dict:
+        r = (lambda v: round(v, 2)) if self.n else (lambda v: None)
+        return {"index": self.index, "completed": self.completed, "accurate": self.accurate(tol),
+                "mean_cm": r(self.total / self.n if self.n else 0.0),
+                "rms_error_cm": r(math.sqrt(self.total_sq_err / self.n) if self.n else 0.0),
+                "max_error_cm": r(self.max_err),
+                "samples": self.n, "length_cm": round(self.length_cm, 2),
+                "t_completed_s": None if self.t_completed is None else round(self.t_completed, 3)}
+
+
+@dataclass
+class Sample:
+    """The last scoring sample, for plots: which section, the distance, in the window or not."""
+    section: int
+    distance_cm: float
+    in_window: bool
+
+
+@dataclass
+class Scorer:
+    course: Course
+    run: Run
+    side_sensor_xy_cm: tuple[float, float]        # the side sonar in the robot frame
+    reach_cm: float = REACH_CM
+    stall_s: float = STALL_S
+    stall_progress_cm: float = STALL_PROGRESS_CM
+
+    outcome: str | None = None
+    t_end: float = 0.0
+    t_first_motion: float | None = None
+    t_finished: float | None = None
+    current: int = 0
+    last: Sample | None = None
+    sections: list[SectionStats] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        p = self.course.walls[self.run.follow].points_cm
+        self.a = p[:-1].copy()
+        self.b = p[1:].copy()
+        e = self.b - self.a
+        self.length = np.hypot(e[:, 0], e[:, 1])
+        self.u = e / self.length[:, None]
+        n = len(self.length)
+        # the direction in which the end of each section is crossed
+        self.cross_dir = np.empty_like(self.u)
+        for k in range(n):
+            if k == n - 1:
+                d = self.u[k]
+            else:
+                d = self.u[k] + self.u[k + 1]
+                if np.hypot(*d) < 1e-6:        # a hairpin: fall back to the section's direction
+                    d = self.u[k]
+            self.cross_dir[k] = d / np.hypot(*d)
+        self.cum = np.concatenate([[0.0], np.cumsum(self.length)])
+        self.sections = [SectionStats(k, float(self.length[k])) for k in range(n)]
+        self.best_progress = -math.inf
+        self.t_best = 0.0
+        self.samples = 0
+
+    # ------------------------------------------------------------------
+    @property
+    def n_sections(self) -> int:
+        return len(self.sections)
+
+    def progress_cm(self, x: float, y: float) -> float:
+        k = self.current
+        if k >= self.n_sections:
+            return float(self.cum[-1])
+        s = (x - self.a[k, 0]) * self.u[k, 0] + (y - self.a[k, 1]) * self.u[k, 1]
+        return float(self.cum[k] + min(max(s, 0.0), self.length[k]))
+
+    def _passed(self, k: int, x: float, y: float) -> bool:
+        ex, ey = self.b[k]
+        dx, dy = x - ex, y - ey
+        if dx * dx + dy * dy > self.reach_cm * self.reach_cm:
+            return False
+        return dx * self.cross_dir[k, 0] + dy * self.cross_dir[k, 1] > 0.0
+
+    def update(self, t_start: float, t: float, x_cm: float, y_cm: float, theta: float,
+               moving: bool, collided: bool) -> str | None:
+        """One plant step from ``t_start`` to ``t`` (s) ended at this pose.
+        Returns the outcome once the run has ended (and then keeps returning it)."""
+        if self.outcome is not None:
+            return self.outcome
+        run = self.run
+        if moving and self.t_first_motion is None:
+            self.t_first_motion = t_start
+        if self.best_progress == -math.inf:           # the first step: where the run starts
+            self.best_progress = self.progress_cm(x_cm, y_cm)
+            self.t_best = t_start
+        # completion, in order (at most one per step is plenty: steps are mm long)
+        k = self.current
+        if k < self.n_sections and self._passed(k, x_cm, y_cm):
+            self.sections[k].completed = True
+            self.sections[k].t_completed = t
+            self.current = k + 1
+            k += 1
+        # accuracy sample on the current section
+        self.last = None
+        if k < self.n_sections:
+            c, s = math.cos(theta), math.sin(theta)
+            sx, sy = self.side_sensor_xy_cm
+            px = x_cm + c * sx - s * sy
+            py = y_cm + s * sx + c * sy
+            wx, wy = px - self.a[k, 0], py - self.a[k, 1]
+            along = wx * self.u[k, 0] + wy * self.u[k, 1]
+            dist = abs(wx * self.u[k, 1] - wy * self.u[k, 0])
+            m = run.corner_margin_cm
+            inside = m <= along <= self.length[k] - m
+            if inside:
+                self.sections[k].add(dist, run.wall_distance_cm)
+            self.last = Sample(k, dist, inside)
+        # progress (for the stall rule)
+        prog = self.progress_cm(x_cm, y_cm)
+        if prog > self.best_progress + self.stall_progress_cm:
+            self.best_progress = prog
+            self.t_best = t
+        # outcome
+        if collided:
+            return self._end("collision", t)
+        if self.current >= self.n_sections:
+            self.t_finished = t
+            return self._end("finished", t)
+        if t >= run.time_limit_s - 1e-9:
+            return self._end("timeout", t)
+        if t - self.t_best >= self.stall_s - 1e-9:
+            return self._end("stalled", t)
+        return None
+
+    def _end(self, outcome: str, t: float) -> str:
+        self.outcome = outcome
+        self.t_end = t
+        return outcome
+
+    def abort(self, t: float) -> None:
+        """The engine stopped before the run ended (an error, a Ctrl-C)."""
+        if self.outcome is None:
+            self._end("aborted", t)
+
+    # ------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        if self.t_first_motion is None:
+            return 0.0
+        end = self.t_finished if self.t_finished is not None else self.t_end
+        return max(0.0, end - self.t_first_motion)
+
+    @property
+    def completeness_pct(self) -> float:
+        return 100.0 * sum(s.completed for s in self.sections) / self.n_sections
+
+    @property
+    def accuracy_pct(self) -> float:
+        tol = self.run.tolerance_cm
+        return 100.0 * sum(s.accurate(tol) for s in self.sections) / self.n_sections
+
+    def summary(self) -> dict:
+        """The scoring part of result.json."""
+        tol = self.run.tolerance_cm
+        return {"outcome": self.outcome or "running",
+                "time_s": round(self.time_s, 3),
+                "completeness_pct": round(self.completeness_pct, 2),
+                "accuracy_pct": round(self.accuracy_pct, 2),
+                "collisions": 1 if self.outcome == "collision" else 0,
+                "sections": [s.as_dict(tol) for s in self.sections]}

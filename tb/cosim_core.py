@@ -1,0 +1,406 @@
+"""The engine-independent co-simulation session (no cocotb here).
+
+An engine (the ISS in :mod:`tb.iss_engine`, the RTL under GHDL/cocotb in
+``tb.rtl_engine``) drives one run of one course like this::
+
+    session = CosimSession(course, run, firmware="firmware/wallfollow.asm", out_dir=...)
+    while True:
+        inp = session.inputs()              # put these on the board's input ports
+        ...run the board for session.step_s (session.step_cycles clocks)...
+        view = board_view() if session.wants_view() else None
+        if not session.advance(BoardOutputs(lvelcmd, rvelcmd, sonaren, view)):
+            break
+    result = session.finish(cycles=total_cycles, wall_s=elapsed, engine="iss")
+
+Timing: step ``n`` covers ``[t, t + step_s)``.  :meth:`inputs` gives the
+plant's registers at ``t`` and the keys and switches in force at ``t``.
+:meth:`advance` takes the board's outputs observed at the END of that step and
+moves the plant over the same interval with the commands and SONAREN mask
+observed at the end of the PREVIOUS step (0 and 0 at first: the reset values):
+a zero-order hold sampled at ``t``, so the plant never acts on a command
+before the board has issued it.  The latency is one plant step (5 ms).
+
+For an engine in another process (cocotb inside GHDL), :attr:`spec` is a
+JSON-able dict of the constructor's arguments and :meth:`from_spec` rebuilds
+an identical session from it.
+"""
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from robot_model.amigobot import AmigoBot, Pose
+from robot_model.config import load_robot
+from robot_model.course import Course, Run, load_course
+from robot_model.scoring import Scorer
+from robot_model.sonar import NO_ECHO
+from scomp.errors import UserError
+from tb.cosim_outputs import (atomic_write, plot_path, write_board_log, write_trajectory)
+
+VIEW_EVERY_S = 0.020          # sample the display every 20 ms
+TRAJ_EVERY_S = 0.020          # one trajectory row every 20 ms (and the last step)
+KEYS_RELEASED = 0b1111
+
+
+@dataclass
+class BoardInputs:
+    """What the plant and the operator put on the board now."""
+    dist: list[int]           # 8 x 16-bit (0xFFFF = no echo)
+    lpos: int                 # 32-bit unsigned encoder counts
+    rpos: int
+    lvel: int                 # 16-bit two's complement, command units
+    rvel: int
+    keys: int                 # KEY3..KEY0 bits, active low (0b1111 = none pressed); KEY0 low = reset
+    switches: int             # SW15..SW0
+
+
+@dataclass
+class BoardOutputs:
+    """What the board drives, read by the engine at the end of a step."""
+    lvelcmd: int              # signed, already clamped by the board (a raw 16-bit word is accepted too)
+    rvelcmd: int
+    sonaren: int              # 8-bit mask
+    view: dict | None = None  # {"lcd": [l1, l2], "hex": "8 chars HEX7..HEX0", "ledr": int, "ledg": int}
+
+
+@dataclass(frozen=True)
+class KeyPress:
+    """KEY ``key`` (0..3) held down from ``at_s`` for ``hold_s`` seconds."""
+    key: int
+    at_s: float
+    hold_s: float = 0.2
+
+
+# The seed's start-up: "KEY3 is then pressed to initialize the robot. Lastly,
+# KEY2 is pressed to start the program."
+DEFAULT_KEYS = (KeyPress(3, 0.5, 0.2), KeyPress(2, 1.0, 0.2))
+
+
+def _s16(v: int) -> int:
+    v = int(v) & 0xFFFF
+    return v - 0x10000 if v & 0x8000 else v
+
+
+def _keys(schedule: Any) -> tuple[KeyPress, ...]:
+    if schedule is None:
+        return DEFAULT_KEYS
+    out = []
+    for k in schedule:
+        if isinstance(k, KeyPress):
+            out.append(k)
+        elif isinstance(k, dict):
+            out.append(KeyPress(int(k["key"]), float(k["at_s"]), float(k.get("hold_s", 0.2))))
+        else:
+            key, at, *hold = k
+            out.append(KeyPress(int(key), float(at), float(hold[0]) if hold else 0.2))
+    for k in out:
+        if not 0 <= k.key <= 3 or k.at_s < 0 or k.hold_s <= 0:
+            raise UserError(f"key schedule: bad key press {k} (key 0..3, at_s >= 0, hold_s > 0)")
+    return tuple(out)
+
+
+def run_dir(out_root: Path, course: Course, run: Run) -> Path:
+    """``<out_root>/<course>/<run>/``, both names made file-system-safe."""
+    return Path(out_root) / course.safe_name / run.safe_name
+
+
+class CosimSession:
+    """One run of one course: the plant, the operator's keys, scoring and outputs."""
+
+    def __init__(self, course: Course | str | Path, run: Run | str | None = None, *,
+                 firmware: str, robot_file: str | Path | None = None,
+                 sonar_preset: str | None = None, seed: int = 1, clk_hz: int = 100_000,
+                 out_dir: str | Path, waves: bool = False,
+                 key_schedule: Sequence[Any] | None = None, progress: bool | None = None,
+                 switches: int | None = None) -> None:
+        """``progress``: None = a progress line when stderr is a terminal,
+        True = always (forced), False = never.  ``switches`` overrides the run's."""
+        self.t_wall0 = time.time()
+        self._perf0 = time.perf_counter()
+        self.robot = load_robot(robot_file)
+        self.course = course if isinstance(course, Course) else load_course(course, self.robot)
+        if run is None:
+            run = self.course.runs[0]
+        self.run = run if isinstance(run, Run) else self.course.run(run)
+        self.preset = self.robot.preset(sonar_preset)
+        if isinstance(clk_hz, bool) or not isinstance(clk_hz, int) or clk_hz <= 0 or clk_hz % 10:
+            raise UserError(f"clock: CLK_HZ must be a positive multiple of 10 (the TIMER divides "
+                            f"it by 10), not {clk_hz!r}")
+        self.firmware = str(firmware)
+        self.seed = int(seed)
+        self.clk_hz = clk_hz
+        self.out_dir = Path(out_dir)
+        self.waves = bool(waves)
+        self.keys = _keys(key_schedule)
+        sw = switches if switches is not None else self.run.switches
+        self.switches = int(sw or 0) & 0xFFFF
+        self.spec: dict[str, Any] = {
+            "course": str(self.course.path), "run": self.run.name, "firmware": self.firmware,
+            "robot_file": str(self.robot.path), "sonar_preset": self.preset.name, "seed": self.seed,
+            "clk_hz": clk_hz, "out_dir": str(self.out_dir), "waves": self.waves,
+            "key_schedule": [[k.key, k.at_s, k.hold_s] for k in self.keys],
+            "progress": progress, "switches": switches}
+
+        # time: whole clocks per plant step, at most the robot file's step
+        self.step_cycles = max(1, math.floor(self.robot.step_s * clk_hz + 1e-9))
+        self.step_s = self.step_cycles / clk_hz
+        self.step_ns = round(self.step_s * 1e9)
+        self.step_index = 0
+        self.cycle = 0                               # board clocks simulated so far
+        self._view_every = max(1, round(VIEW_EVERY_S / self.step_s))
+        self._traj_every = max(1, round(TRAJ_EVERY_S / self.step_s))
+
+        # the plant, seeded: one Generator for every random draw
+        self.rng = np.random.default_rng(self.seed)
+        st = self.run.start
+        self.plant = AmigoBot(self.robot, self.preset, self.course.segments_mm(),
+                              Pose(st.x_cm * 10, st.y_cm * 10, math.radians(st.heading_deg)),
+                              self.rng)
+        if self.plant.collided:                      # the loader checks this; a Course built by hand may not
+            raise UserError(f"{self.course.path}: runs[{self.run.index}].start: the robot touches a wall")
+        side = self.robot.sonar.transducers[self.run.side_sensor]
+        self.scorer = Scorer(self.course, self.run, (side.x_mm / 10, side.y_mm / 10))
+        self._cmd = (0, 0)                           # held over the coming step
+        self._sonaren = 0
+        self._last_out = BoardOutputs(0, 0, 0)
+        self.ended = False
+        self.finished = False
+
+        # records
+        self._rows: list[tuple] = []
+        self._path: list[tuple[float, float, float]] = []   # x, y, error (nan if not sampled)
+        self._views: list[tuple[float, dict]] = []
+        self._last_view: dict | None = None
+        self._keys_now = KEYS_RELEASED
+        self._record(0.0)
+
+        # waves
+        self.vcd = None
+        if self.waves:
+            from tb.plant_vcd import PlantVcd
+            self.vcd = PlantVcd(self.out_dir / "plant.vcd", _VCD_SIGNALS,
+                                comment=f"{self.course.name} / {self.run.name}, seed {self.seed}")
+            self._vcd_sample()
+
+        # progress
+        if progress is None:
+            progress = _isatty(sys.stderr)
+        self._progress = bool(progress)
+        self._progress_tty = _isatty(sys.stderr)
+        self._progress_next = time.perf_counter() + (0.25 if self._progress_tty else 5.0)
+        self._progress_shown = False
+
+    @classmethod
+    def from_spec(cls, spec: dict[str, Any]) -> "CosimSession":
+        s = dict(spec)
+        return cls(s.pop("course"), s.pop("run"), **s)
+
+    # ------------------------------------------------------------ engine API
+    @property
+    def t_s(self) -> float:
+        """Simulated time at the start of the coming step."""
+        return self.step_index * self.step_s
+
+    def key_bits(self, t: float) -> int:
+        bits = KEYS_RELEASED
+        for k in self.keys:
+            if k.at_s <= t + 1e-12 < k.at_s + k.hold_s:
+                bits &= ~(1 << k.key)
+        return bits
+
+    def inputs(self) -> BoardInputs:
+        """The values to apply for the coming step."""
+        p = self.plant
+        self._keys_now = self.key_bits(self.t_s)
+        return BoardInputs(dist=p.dist, lpos=p.lpos, rpos=p.rpos, lvel=p.lvel & 0xFFFF,
+                           rvel=p.rvel & 0xFFFF, keys=self._keys_now, switches=self.switches)
+
+    def wants_view(self) -> bool:
+        """Whether the engine should sample the display at the end of this step."""
+        return self.step_index % self._view_every == 0
+
+    def advance(self, out: BoardOutputs) -> bool:
+        """Consume the outputs observed at the end of the step, step the plant
+        over it, record and score.  False once the run has ended."""
+        if self.ended:
+            raise RuntimeError("advance() after the run has ended")
+        t0 = self.t_s
+        p = self.plant
+        p.step(self.step_ns, self._cmd[0], self._cmd[1], self._sonaren)
+        self.step_index += 1
+        self.cycle += self.step_cycles
+        t1 = self.t_s
+        lcmd, rcmd = _s16(out.lvelcmd), _s16(out.rvelcmd)
+        self._cmd = (lcmd, rcmd)
+        self._sonaren = int(out.sonaren) & 0xFF
+        self._last_out = BoardOutputs(lcmd, rcmd, self._sonaren, out.view)
+        if out.view is not None:
+            v = _norm_view(out.view)
+            if v != self._last_view:
+                self._views.append((t1, v))
+                self._last_view = v
+        pose = p.pose
+        outcome = self.scorer.update(t0, t1, pose.x_mm / 10, pose.y_mm / 10, pose.theta,
+                                     p.moving, p.collided)
+        self.ended = outcome is not None
+        if self.ended or self.step_index % self._traj_every == 0:
+            self._record(t1)
+        if self.vcd is not None:
+            self._vcd_sample()
+        if self._progress and time.perf_counter() >= self._progress_next:
+            self._show_progress()
+        return not self.ended
+
+    def finish(self, *, cycles: int, wall_s: float, engine: str) -> dict:
+        """Write the run's files and return its result (the result.json dict)."""
+        if not self.ended:
+            self.scorer.abort(self.t_s)
+            self.ended = True
+            self._record(self.t_s)
+        if self._progress and self._progress_shown:
+            self._show_progress(final=True)
+        sc = self.scorer
+        summ = sc.summary()
+        pose = self.plant.pose
+        sim_s = self.t_s
+        result = {
+            "course": self.course.name, "run": self.run.name, "side": self.run.side,
+            "firmware": self.firmware,
+            "outcome": summ["outcome"], "time_s": summ["time_s"],
+            "completeness_pct": summ["completeness_pct"], "accuracy_pct": summ["accuracy_pct"],
+            "collisions": summ["collisions"], "seed": self.seed, "clk_hz": self.clk_hz,
+            "cycles": int(cycles), "wall_s": round(float(wall_s), 3),
+            "sections": summ["sections"],
+            # extras
+            "engine": engine, "sim_time_s": round(sim_s, 3),
+            "rtf": round(sim_s / wall_s, 3) if wall_s > 0 else None,
+            "sonar": self.preset.name, "robot": str(self.robot.path),
+            "switches": f"0x{self.switches:04X}", "step_s": self.step_s,
+            "steps": self.step_index, "pings": self.plant.sonar.pings,
+            "start_time_s": None if sc.t_first_motion is None else round(sc.t_first_motion, 3),
+            "end": {"t_s": round(sc.t_end, 3), "x_cm": round(pose.x_mm / 10, 2),
+                    "y_cm": round(pose.y_mm / 10, 2), "heading_deg": round(pose.heading_deg, 2),
+                    "sections_completed": sc.current,
+                    "walls_touched": sorted({self.course.walls[int(self.course.segment_wall[j])].label
+                                             for j in self.plant.hit_walls}) if self.plant.collided else []},
+        }
+        self.result = result
+        d = self.out_dir
+        d.mkdir(parents=True, exist_ok=True)
+        write_trajectory(d / "trajectory.csv", self._rows)
+        write_board_log(d / "board.log", self._views,
+                        f"# {self.course.name} / {self.run.name}: what the board showed, each time it "
+                        f"changed (sampled every {self._view_every * self.step_s * 1000:g} ms)")
+        self._plot(d / "path.png")
+        if self.vcd is not None:
+            self.vcd.close(self.step_index * self.step_ns)
+            from tb.plant_vcd import finalize_waves
+            finalize_waves(d, since=self.t_wall0)
+        import json
+        atomic_write(d / "result.json", json.dumps(result, indent=1) + "\n")
+        return result
+
+    # ------------------------------------------------------------ internals
+    def _record(self, t: float) -> None:
+        p = self.plant
+        pose = p.pose
+        mask = self._sonaren
+        dist = [d if mask >> i & 1 else NO_ECHO for i, d in enumerate(p.dist)]
+        s = self.scorer.last
+        side = s.distance_cm if s is not None else math.nan
+        err = (s.distance_cm - self.run.wall_distance_cm) if (s is not None and s.in_window) else math.nan
+        self._rows.append((round(t, 6), pose.x_mm / 10, pose.y_mm / 10, pose.heading_deg, p.vl, p.vr,
+                           *dist, self._cmd[0], self._cmd[1], mask, p.lpos, p.rpos,
+                           self._keys_now, min(self.scorer.current, self.scorer.n_sections), side))
+        self._path.append((pose.x_mm / 10, pose.y_mm / 10, err))
+
+    def _vcd_sample(self) -> None:
+        p = self.plant
+        pose = p.pose
+        s = self.scorer.last
+        self.vcd.sample(self.step_index * self.step_ns,
+                        [pose.x_mm / 10, pose.y_mm / 10, pose.heading_deg, p.vl, p.vr,
+                         *(float(d) for d in p.dist), float(self._cmd[0]), float(self._cmd[1]),
+                         self._sonaren, float(self.scorer.current),
+                         s.distance_cm if s is not None else 0.0])
+
+    def _show_progress(self, final: bool = False) -> None:
+        el = time.perf_counter() - self._perf0
+        t = self.t_s
+        sc = self.scorer
+        line = (f"[{self.course.name} / {self.run.name}] t = {t:7.1f} s  section "
+                f"{min(sc.current + 1, sc.n_sections)}/{sc.n_sections}"
+                f"{' done' if sc.current >= sc.n_sections else ''}  "
+                f"{t / el if el > 0 else 0:6.1f}x real time")
+        if final and sc.outcome:
+            line += f"  {sc.outcome}"
+        if self._progress_tty:
+            sys.stderr.write("\r" + line + ("\n" if final else "\x1b[K"))
+        else:
+            sys.stderr.write(line + "\n")
+        sys.stderr.flush()
+        self._progress_shown = True
+        self._progress_next = time.perf_counter() + (0.25 if self._progress_tty else 5.0)
+
+    def _plot(self, path: Path) -> None:
+        from robot_model.geometry import transform
+        sc = self.scorer
+        pts = np.array(self._path, dtype=float)
+        out_cm = np.asarray(self.robot.body.outline_mm()) / 10
+        pose = self.plant.pose
+        st = self.run.start
+        why = {"finished": "finished", "collision": "collision", "timeout": "time limit",
+               "stalled": "stalled (no progress for 30 s)", "aborted": "stopped by the engine"}
+        end_text = f"{why.get(sc.outcome, sc.outcome)} at {sc.t_end:.1f} s"
+        summ = sc.summary()
+        plot_path(path, segs_cm=self.course.segments_cm(),
+                  followed=self.course.walls[self.run.follow].points_cm, side=self.run.side,
+                  xs=pts[:, 0], ys=pts[:, 1], errs=pts[:, 2], tolerance_cm=self.run.tolerance_cm,
+                  sections=summ["sections"], cross_dirs=sc.cross_dir,
+                  end_pose=(pose.x_mm / 10, pose.y_mm / 10, pose.theta),
+                  body_cm=transform(out_cm, pose.x_mm / 10, pose.y_mm / 10, pose.theta),
+                  start_body_cm=transform(out_cm, st.x_cm, st.y_cm, math.radians(st.heading_deg)),
+                  title=(f"{self.course.name} / {self.run.name} ({self.run.side} wall): "
+                         f"{summ['outcome']}, completeness {summ['completeness_pct']:g} %, "
+                         f"accuracy {summ['accuracy_pct']:g} %, time {summ['time_s']:.1f} s\n"
+                         f"{self.firmware}, seed {self.seed}, sonar {self.preset.name}"),
+                  end_text=end_text)
+
+
+_VCD_SIGNALS = ([("x_cm", "real", 64), ("y_cm", "real", 64), ("heading_deg", "real", 64),
+                 ("vl_mm_s", "real", 64), ("vr_mm_s", "real", 64)]
+                + [(f"dist{i}", "real", 64) for i in range(8)]
+                + [("lvelcmd", "real", 64), ("rvelcmd", "real", 64), ("sonaren", "wire", 8),
+                   ("section", "real", 64), ("side_cm", "real", 64)])
+
+
+def _norm_view(v: dict) -> dict:
+    lcd = v.get("lcd") or ["", ""]
+    return {"lcd": [str(x) for x in lcd], "hex": str(v.get("hex", "")),
+            "ledr": int(v.get("ledr", 0)), "ledg": int(v.get("ledg", 0))}
+
+
+def _isatty(f: Any) -> bool:
+    try:
+        return bool(f.isatty())
+    except (AttributeError, ValueError):
+        return False
+
+
+def run_session(session: CosimSession, step_fn) -> dict:
+    """Drive a session with a pure-Python stand-in for the board:
+    ``step_fn(session, inputs) -> BoardOutputs`` is called once per step.
+    For tests and for trying a control law without SCOMP."""
+    t0 = time.perf_counter()
+    while True:
+        out = step_fn(session, session.inputs())
+        if not session.advance(out):
+            break
+    return session.finish(cycles=session.cycle, wall_s=time.perf_counter() - t0, engine="python")

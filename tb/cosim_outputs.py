@@ -1,0 +1,140 @@
+"""Files a co-simulation run writes: atomic writes, the trajectory CSV, the
+board log and the course picture (matplotlib, Agg back end)."""
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import IO, Iterator, Sequence
+
+import numpy as np
+
+def _umask() -> int:
+    old = os.umask(0)
+    os.umask(old)
+    return old
+
+
+_FILE_MODE = 0o666 & ~_umask()
+
+TRAJ_COLUMNS = ("t_s", "x_cm", "y_cm", "heading_deg", "vl_mm_s", "vr_mm_s",
+                *(f"dist{i}" for i in range(8)), "lvelcmd", "rvelcmd", "sonaren",
+                "lpos", "rpos", "keys", "section", "side_cm")
+
+
+@contextlib.contextmanager
+def atomic_open(path: Path, mode: str = "w") -> Iterator[IO]:
+    """Write to a temporary file beside ``path``, rename over it on success,
+    remove it on failure: readers never see a half-written file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        os.fchmod(fd, _FILE_MODE)            # mkstemp makes 0600; give the usual umask mode
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8", "newline": ""})) as f:
+            yield f
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write(path: Path, data: str | bytes) -> None:
+    with atomic_open(path, "wb" if isinstance(data, bytes) else "w") as f:
+        f.write(data)
+
+
+def write_trajectory(path: Path, rows: Sequence[tuple]) -> None:
+    with atomic_open(path) as f:
+        w = csv.writer(f, lineterminator="\n")
+        w.writerow(TRAJ_COLUMNS)
+        for r in rows:
+            w.writerow(_fmt(v) for v in r)
+
+
+def _fmt(v: object) -> object:
+    if isinstance(v, float):
+        if math.isnan(v):
+            return ""
+        return f"{v:.6g}" if abs(v) < 1e5 else f"{v:.1f}"
+    return v
+
+
+def format_view(view: dict) -> str:
+    """One board-log line's worth of what a person sees on the board."""
+    lcd = view.get("lcd") or ["", ""]
+    l1, l2 = (list(lcd) + ["", ""])[:2]
+    return (f"LCD [{str(l1):<16.16}|{str(l2):<16.16}]  HEX {str(view.get('hex', '')):>8}  "
+            f"LEDR {int(view.get('ledr', 0)) & 0x3FFFF:018b}  LEDG {int(view.get('ledg', 0)) & 0x1FF:09b}")
+
+
+def write_board_log(path: Path, entries: Sequence[tuple[float, dict]], header: str) -> None:
+    with atomic_open(path) as f:
+        f.write(header.rstrip("\n") + "\n")
+        if not entries:
+            f.write("(the display was never sampled)\n")
+        for t, view in entries:
+            f.write(f"t={t:9.3f} s  {format_view(view)}\n")
+
+
+def plot_path(path: Path, *, segs_cm: np.ndarray, followed: np.ndarray, side: str,
+              xs: np.ndarray, ys: np.ndarray, errs: np.ndarray, tolerance_cm: float,
+              sections: list[dict], cross_dirs: np.ndarray, end_pose: tuple[float, float, float],
+              body_cm: np.ndarray, start_body_cm: np.ndarray, title: str, end_text: str) -> None:
+    """The course (walls), the followed wall's sections, the path coloured by
+    the distance error (grey where it is not sampled), and where it ended."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+
+    fig, ax = plt.subplots(figsize=(8, 7), dpi=110)
+    for s in segs_cm:
+        ax.plot([s[0], s[2]], [s[1], s[3]], color="0.15", lw=2.2, solid_capstyle="round")
+    # sections of the followed wall, with the line that marks each one's end
+    for k, sec in enumerate(sections):
+        a, b = followed[k], followed[k + 1]
+        col = "tab:green" if sec["accurate"] else ("tab:orange" if sec["completed"] else "tab:red")
+        ax.plot([a[0], b[0]], [a[1], b[1]], color=col, lw=5, alpha=0.35, solid_capstyle="butt")
+        mid = (a + b) / 2
+        ax.annotate(str(k), mid, fontsize=9, ha="center", va="center",
+                    bbox=dict(boxstyle="circle,pad=0.2", fc="white", ec=col))
+        d = cross_dirs[k]
+        nrm = np.array([-d[1], d[0]])
+        p0, p1 = b - 40 * nrm, b + 40 * nrm
+        ax.plot([p0[0], p1[0]], [p0[1], p1[1]], ls=":", color="0.5", lw=0.8)
+    if len(xs) > 1:
+        pts = np.column_stack([xs, ys]).reshape(-1, 1, 2)
+        seg = np.concatenate([pts[:-1], pts[1:]], axis=1)
+        e = np.asarray(errs[1:], dtype=float)
+        grey = np.isnan(e)
+        if grey.any():
+            ax.add_collection(LineCollection(seg[grey], colors="0.6", lw=1.2))
+        if (~grey).any():
+            lc = LineCollection(seg[~grey], cmap="RdYlGn_r", lw=2.0)
+            lc.set_array(np.abs(e[~grey]))
+            lc.set_clim(0, 2 * tolerance_cm)
+            ax.add_collection(lc)
+            cb = fig.colorbar(lc, ax=ax, shrink=0.7)
+            cb.set_label(f"|distance - target| (cm), band +-{tolerance_cm:g}")
+    ax.fill(start_body_cm[:, 0], start_body_cm[:, 1], fc="tab:blue", alpha=0.25, ec="tab:blue")
+    ax.fill(body_cm[:, 0], body_cm[:, 1], fc="tab:red", alpha=0.3, ec="tab:red")
+    x, y, th = end_pose
+    ax.annotate(end_text, (x, y), xytext=(12, 12), textcoords="offset points", fontsize=9,
+                color="tab:red", arrowprops=dict(arrowstyle="->", color="tab:red"))
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.margins(0.08)
+    ax.set_xlabel("x (cm)")
+    ax.set_ylabel("y (cm)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight")
+    plt.close(fig)
+    atomic_write(path, buf.getvalue())
