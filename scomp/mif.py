@@ -240,6 +240,8 @@ def parse_mif(text: str, filename: str = "<mif>", depth: int = DEPTH, width: int
         values: list[int] = []
         while r.peek() not in (";", None):
             d_tok, dline = r.take("data")
+            if d_tok in _PUNCT or d_tok == "..":
+                raise r.fail(f"expected ';' after the data, found '{d_tok}'", dline)
             v = _number(d_tok, radix["DATA_RADIX"], dline, filename, "data value")
             if not lo_data <= v <= hi_data or (v < 0 and radix["DATA_RADIX"] != "DEC"):
                 raise r.fail(f"data value '{d_tok}' does not fit {width} bits", dline)

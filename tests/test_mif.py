@@ -1,0 +1,121 @@
+"""Quartus .mif writing and reading."""
+from __future__ import annotations
+
+import pytest
+
+from scomp.errors import UserError
+from scomp.mif import format_mif, parse_mif, read_mif, write_files_atomically, write_mif
+
+HEAD = "DEPTH = 1024;\nWIDTH = 16;\nADDRESS_RADIX = HEX;\nDATA_RADIX = HEX;\nCONTENT\nBEGIN\n"
+
+
+def test_format_exact_layout():
+    words = [0] * 1024
+    words[0], words[0x3FF] = 0x4803, 0xBEEF
+    text = format_mif(words, {0, 0x3FF, 5}, {0: "Start: IN XIO", 5: "NOP"})
+    assert text.splitlines() == [
+        "-- Altera Memory Initialization File (MIF)",
+        "DEPTH = 1024;",
+        "WIDTH = 16;",
+        "ADDRESS_RADIX = HEX;",
+        "DATA_RADIX = HEX;",
+        "CONTENT",
+        "  BEGIN",
+        "    [000..3FF] : 0000;  -- Default to NOP",
+        "           000 : 4803;  -- Start: IN XIO",
+        "           005 : 0000;  -- NOP",
+        "           3FF : BEEF;",
+        "END;",
+    ]
+
+
+def test_format_without_used_lists_nonzero_words():
+    words = [0] * 1024
+    words[7] = 1
+    assert "           007 : 0001;" in format_mif(words).splitlines()
+    assert sum(1 for ln in format_mif(words).splitlines() if " : " in ln) == 2
+
+
+def test_round_trip(tmp_path):
+    words = [(a * 2654435761) & 0xFFFF for a in range(1024)]
+    p = tmp_path / "m.mif"
+    write_mif(p, words, range(1024))
+    assert read_mif(p) == words
+
+
+def test_ranges_comments_and_multiple_values():
+    text = (
+        "% a block\n comment over lines %\n-- Quartus style\n" + HEAD +
+        "  [000..3FF] : 1111;  -- fill\n"
+        "  [010..013] : 1 2;   -- a repeated pattern\n"
+        "  020 : AAAA BBBB CCCC;  -- consecutive words\n"
+        "  3ff : ffff;\n"
+        "END;\n"
+    )
+    w = parse_mif(text, "r.mif")
+    assert w[0] == 0x1111 and w[0x00F] == 0x1111
+    assert w[0x10:0x14] == [1, 2, 1, 2]
+    assert w[0x20:0x23] == [0xAAAA, 0xBBBB, 0xCCCC]
+    assert w[0x3FF] == 0xFFFF
+
+
+@pytest.mark.parametrize("ar, dr, addr, data, want", [
+    ("DEC", "DEC", "10", "-1", 0xFFFF),
+    ("UNS", "UNS", "10", "65535", 0xFFFF),
+    ("BIN", "BIN", "1010", "1000000000000001", 0x8001),
+    ("OCT", "OCT", "12", "177777", 0xFFFF),
+    ("HEX", "DEC", "A", "-32768", 0x8000),
+])
+def test_radixes(ar, dr, addr, data, want):
+    text = f"DEPTH=1024;WIDTH=16;ADDRESS_RADIX={ar};DATA_RADIX={dr};CONTENT BEGIN {addr} : {data}; END;"
+    assert parse_mif(text, "x.mif")[10] == want
+
+
+def test_radix_defaults_to_hex_and_keywords_any_case():
+    assert parse_mif("depth = 1024; width = 16; content begin 1f : 00ff; end;", "x.mif")[0x1F] == 0xFF
+
+
+def _line_of(err: UserError) -> int:
+    return int(str(err).split(":")[1])
+
+
+@pytest.mark.parametrize("body, line, fragment", [
+    ("DEPTH = 512;\nWIDTH = 16;\nCONTENT\nBEGIN\nEND;", 1, "DEPTH = 512"),
+    ("DEPTH = 1024;\nWIDTH = 8;\nCONTENT\nBEGIN\nEND;", 2, "WIDTH = 8"),
+    ("WIDTH = 16;\nCONTENT\nBEGIN\nEND;", 2, "DEPTH is missing"),
+    ("DEPTH = 1024;\nWIDTH = 16;\nDATA_RADIX = XYZ;\nCONTENT\nBEGIN\nEND;", 3, "not one of"),
+    (HEAD + "400 : 0000;\nEND;", 7, "outside"),
+    (HEAD + "000 : 10000;\nEND;", 7, "does not fit 16 bits"),
+    (HEAD + "000 : 12G4;\nEND;", 7, "bad data value '12G4'"),
+    (HEAD + "0Z0 : 0000;\nEND;", 7, "bad address"),
+    (HEAD + "[010..00F] : 0;\nEND;", 7, "ends before it starts"),
+    (HEAD + "000 : 0000;\n", 7, "unexpected end of file"),
+    (HEAD + "000 0000;\nEND;", 7, "expected ':'"),
+    (HEAD + "000 : 0000\n001 : 1;\nEND;", 8, "expected"),
+    (HEAD + "3FF : 1 2;\nEND;", 7, "past the end"),
+    ("% never closed\nDEPTH = 1024;", 1, "not closed"),
+    ("FOO = 1;\n", 1, "unknown header keyword"),
+    (HEAD + "END;\nextra", 8, "text after END"),
+])
+def test_errors_name_file_and_line(body, line, fragment):
+    with pytest.raises(UserError) as ei:
+        parse_mif(body, "bad.mif")
+    msg = str(ei.value)
+    assert msg.startswith("bad.mif:"), msg
+    assert fragment in msg, msg
+    assert _line_of(ei.value) == line, msg
+
+
+def test_read_missing_file(tmp_path):
+    with pytest.raises(UserError, match="cannot read"):
+        read_mif(tmp_path / "none.mif")
+
+
+def test_atomic_writer_all_or_nothing(tmp_path):
+    a = tmp_path / "a.txt"
+    with pytest.raises(UserError, match="cannot write"):
+        write_files_atomically({a: "A", tmp_path / "missing" / "b.txt": "B"})
+    assert list(tmp_path.iterdir()) == []
+    write_files_atomically({a: "A", tmp_path / "b.txt": "B"})
+    assert a.read_text() == "A" and (tmp_path / "b.txt").read_text() == "B"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]

@@ -1,0 +1,169 @@
+"""The installed `scomp` command: `scomp asm` and `scomp run --engine iss` (subprocess)."""
+from __future__ import annotations
+
+import importlib.util
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from scomp import ROOT
+
+SCOMP = ROOT / ".venv" / "bin" / "scomp"
+if not SCOMP.exists():                                   # e.g. another venv layout
+    SCOMP = Path(sys.executable).parent / "scomp"
+
+PROGRAM = """\
+; sum 1..10 into Total, show it, copy the switches to the LEDs, then halt
+        LOADI   0
+        STORE   Total
+        LOADI   10
+        STORE   N
+Loop:   LOAD    Total
+        ADD     N
+        STORE   Total
+        LOAD    N
+        ADDI    -1
+        STORE   N
+        JPOS    Loop
+        LOAD    Total
+        OUT     SEVENSEG
+        IN      SWITCHES
+        OUT     LEDS
+        LOADI   2
+        OUT     LCDA
+        LOAD    Total
+Done:   JUMP    Done
+Total:  DW      0
+N:      DW      0
+SWITCHES: EQU 0
+LEDS:     EQU 1
+SEVENSEG: EQU 4
+LCDA:     EQU 8
+"""
+
+# Hand count: 4 set-up instructions (3+4+3+4 = 14 clocks); 10 passes of the
+# 7-instruction loop (3+3+4+3+3+4+3 = 23 clocks); 7 after it (3+4+3+4+3+4+3 = 24)
+# and the halting JUMP (3).
+WANT_INSTRUCTIONS = 4 + 10 * 7 + 7 + 1
+WANT_CYCLES = 14 + 10 * 23 + (3 + 4 + 3 + 4 + 3 + 4 + 3) + 3
+
+
+def scomp(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([str(SCOMP), *args], capture_output=True, text=True, cwd=cwd, timeout=60)
+
+
+@pytest.fixture()
+def prog(tmp_path: Path) -> Path:
+    p = tmp_path / "sum.asm"
+    p.write_text(PROGRAM)
+    return p
+
+
+def test_asm_writes_outputs(prog):
+    r = scomp("asm", str(prog))
+    assert r.returncode == 0, r.stderr
+    mif = prog.with_suffix(".mif").read_text()
+    assert mif.startswith("-- Altera Memory Initialization File (MIF)\nDEPTH = 1024;")
+    assert "           000 : 5C00;  -- LOADI 0" in mif
+    assert prog.with_suffix(".lst").exists() and prog.with_suffix(".sym").exists()
+
+
+def test_asm_output_flag(prog, tmp_path):
+    out = tmp_path / "o" / "x.mif"
+    out.parent.mkdir()
+    r = scomp("asm", str(prog), "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in out.parent.iterdir()) == ["x.lst", "x.mif", "x.sym"]
+
+
+def test_asm_errors_exit_2_with_file_line_and_no_output(tmp_path):
+    bad = tmp_path / "bad.asm"
+    bad.write_text("  NOP\n  LOAD Nope\n  ADDI 600\n  BOGUS 1\n")
+    r = scomp("asm", str(bad))
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    lines = r.stderr.splitlines()
+    assert f"{bad}:2: undefined symbol 'Nope'" in lines
+    assert any(ln.startswith(f"{bad}:3: value out of range") for ln in lines)
+    assert f"{bad}:4: unknown mnemonic 'BOGUS'" in lines
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.asm"]
+
+
+def test_asm_missing_file(tmp_path):
+    r = scomp("asm", str(tmp_path / "nope.asm"))
+    assert r.returncode == 2 and "cannot read" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_run_iss_json(prog):
+    r = scomp("run", str(prog), "--engine", "iss", "--json", "--switches", "0xA5A5")
+    assert r.returncode == 0, r.stderr
+    out = r.stdout.strip().splitlines()
+    assert len(out) == 1
+    res = json.loads(out[0])
+    assert {"pc", "ac", "cycles", "instructions", "halted", "memory", "board"} <= set(res)
+    assert res["halted"] is True
+    assert res["ac"] == 55 and res["pc"] == 18
+    assert res["instructions"] == WANT_INSTRUCTIONS
+    assert res["cycles"] == WANT_CYCLES
+    assert len(res["memory"]) == 1024 and res["memory"][19] == 55 and res["memory"][20] == 0
+    assert res["board"] == {"lcd": ["LEFT" + " " * 12, " " * 16], "hex": "00000037", "ledr": 0xA5A5, "ledg": 0}
+
+
+def test_run_from_mif_equals_run_from_asm(prog):
+    assert scomp("asm", str(prog)).returncode == 0
+    a = json.loads(scomp("run", str(prog), "--json").stdout)
+    m = json.loads(scomp("run", str(prog.with_suffix(".mif")), "--json").stdout)
+    assert a == m
+
+
+def test_run_max_cycles_stops_without_halt(prog):
+    r = scomp("run", str(prog), "--json", "--max-cycles", "100")
+    res = json.loads(r.stdout)
+    assert res["halted"] is False and 100 <= res["cycles"] < 105
+
+
+def test_run_human_summary(prog):
+    r = scomp("run", str(prog))
+    assert r.returncode == 0
+    assert f"halted after {WANT_INSTRUCTIONS} instructions, {WANT_CYCLES} cycles" in r.stdout
+    assert "AC=0037" in r.stdout and "LEFT" in r.stdout
+
+
+def test_run_trace_file(prog, tmp_path):
+    trace = tmp_path / "t.txt"
+    r = scomp("run", str(prog), "--trace", str(trace), "--json")
+    assert r.returncode == 0, r.stderr
+    lines = trace.read_text().splitlines()
+    assert len(lines) == WANT_INSTRUCTIONS
+    assert lines[0] == "         0 000 5C00 0000  LOADI 0"
+    assert lines[1] == "         3 001 0813 0000  STORE &H013"
+    assert lines[-1].split()[1:] == ["012", "1412", "0037", "JUMP", "&H012"]
+    assert int(lines[-1].split()[0]) == WANT_CYCLES - 3
+
+
+def test_run_clk_hz_validation(prog):
+    r = scomp("run", str(prog), "--clk-hz", "12345")
+    assert r.returncode == 2 and "multiple of 10" in r.stderr
+
+
+def test_run_bad_program_kind(tmp_path):
+    p = tmp_path / "x.txt"
+    p.write_text("NOP")
+    r = scomp("run", str(p))
+    assert r.returncode == 2 and "not a program" in r.stderr
+
+
+def test_run_asm_errors_are_reported(tmp_path):
+    p = tmp_path / "e.asm"
+    p.write_text("JUMP Missing\n")
+    r = scomp("run", str(p), "--json")
+    assert r.returncode == 2 and f"{p}:1: undefined symbol 'Missing'" in r.stderr and r.stdout == ""
+
+
+@pytest.mark.skipif(importlib.util.find_spec("tb.run_rtl") is not None, reason="the RTL engine exists")
+def test_run_rtl_without_the_engine_is_a_clear_error(prog):
+    r = scomp("run", str(prog), "--engine", "rtl")
+    assert r.returncode == 2 and "RTL engine is not available" in r.stderr and "Traceback" not in r.stderr
