@@ -167,3 +167,13 @@ def test_run_asm_errors_are_reported(tmp_path):
 def test_run_rtl_without_the_engine_is_a_clear_error(prog):
     r = scomp("run", str(prog), "--engine", "rtl")
     assert r.returncode == 2 and "RTL engine is not available" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_example_board_demo():
+    demo = ROOT / "firmware" / "examples" / "board_demo.asm"
+    r = scomp("run", str(demo), "--json", "--switches", "0x00F0")
+    assert r.returncode == 0, r.stderr
+    res = json.loads(r.stdout)
+    assert res["halted"]
+    assert res["board"] == {"lcd": ["KEY2" + " " * 12, " " * 16], "hex": "002202D0", "ledr": 0x00F0, "ledg": 0x02}
+    assert 50_000 <= res["cycles"] < 50_100        # waits 5 ticks of the 10 Hz TIMER at 100 kHz
