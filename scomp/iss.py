@@ -87,14 +87,9 @@ AMASK = isa.ADDR_MASK
 DEPTH = isa.STACK_DEPTH
 MEM_WORDS = isa.MEM_WORDS
 
-_C = {op.code: op.clocks for op in isa.OPS}
-C_NOP = isa.RESERVED_CLOCKS
-C_LOAD = _C[LOAD]
-C_STORE = _C[STORE]
-C_ILOAD = _C[ILOAD]
-C_ISTORE = _C[ISTORE]
-C_OUT = _C[OUT]
-C_JUMP = _C[JUMP]
+_C = {op.code: op.clocks for op in isa.OPS}   # clocks per opcode
+# reserved codes are pre-decoded as NOP, so they must take NOP's clocks
+assert isa.RESERVED_CLOCKS == _C[NOP], "reserved opcodes and NOP must take the same clocks"
 
 
 def shift_logical(ac: int, field: int, right_when_bit4: bool) -> int:
@@ -329,6 +324,35 @@ class Iss:
         _SHIFT2 = SHIFT2
         _SHIFT3 = SHIFT3
         halt_, dirty_, wrap_ = _HALT, _DIRTY, _WRAP
+        # clocks per instruction, from the table
+        k_add = _C[ADD]
+        k_addi = _C[ADDI]
+        k_and = _C[AND]
+        k_call = _C[CALL]
+        k_div = _C[DIV]
+        k_iload = _C[ILOAD]
+        k_in = _C[IN]
+        k_istore = _C[ISTORE]
+        k_jneg = _C[JNEG]
+        k_jpos = _C[JPOS]
+        k_jump = _C[JUMP]
+        k_jzero = _C[JZERO]
+        k_load = _C[LOAD]
+        k_loadi = _C[LOADI]
+        k_mhi = _C[MHI]
+        k_mlo = _C[MLO]
+        k_mult = _C[MULT]
+        k_nop = _C[NOP]
+        k_or = _C[OR]
+        k_out = _C[OUT]
+        k_rem = _C[REM]
+        k_return = _C[RETURN]
+        k_shift = _C[SHIFT]
+        k_shift2 = _C[SHIFT2]
+        k_shift3 = _C[SHIFT3]
+        k_store = _C[STORE]
+        k_sub = _C[SUB]
+        k_xor = _C[XOR]
         mem = self.mem
         ops = self._ops
         args = self._args
@@ -352,126 +376,126 @@ class Iss:
             if op == _LOAD:
                 ac = mem[x]
                 pc += 1
-                cyc += 3
+                cyc += k_load
             elif op == _STORE:
                 mem[x] = ac
                 ops[x] = dirty_
                 pc += 1
-                cyc += 4
+                cyc += k_store
             elif op == _ADD:
                 ac = (ac + mem[x]) & 0xFFFF
                 pc += 1
-                cyc += 3
+                cyc += k_add
             elif op == _JUMP:
                 pc = x
-                cyc += 3
+                cyc += k_jump
             elif op == _JZERO:
                 pc = x if ac == 0 else pc + 1
-                cyc += 3
+                cyc += k_jzero
             elif op == _JNEG:
                 pc = x if ac & 0x8000 else pc + 1
-                cyc += 3
+                cyc += k_jneg
             elif op == _JPOS:
                 pc = x if 0 < ac < 0x8000 else pc + 1
-                cyc += 3
+                cyc += k_jpos
             elif op == _SUB:
                 ac = (ac - mem[x]) & 0xFFFF
                 pc += 1
-                cyc += 3
+                cyc += k_sub
             elif op == _ADDI:
                 ac = (ac + x) & 0xFFFF
                 pc += 1
-                cyc += 3
+                cyc += k_addi
             elif op == _IN:
                 ac = io.io_read(x, cyc + 2) & 0xFFFF if io is not None else 0
                 pc += 1
-                cyc += 3
+                cyc += k_in
             elif op == _OUT:
                 if io is not None:
                     io.io_write(x, ac, cyc + 2)
                 pc += 1
-                cyc += 4
+                cyc += k_out
             elif op == _LOADI:
                 ac = x
                 pc += 1
-                cyc += 3
+                cyc += k_loadi
             elif op == _AND:
                 ac &= mem[x]
                 pc += 1
-                cyc += 3
+                cyc += k_and
             elif op == _CALL:
                 stack.append((pc + 1) & 1023)
                 if len(stack) > DEPTH:
                     del stack[0]
                 pc = x
-                cyc += 3
+                cyc += k_call
             elif op == _RETURN:
                 pc = stack.pop() if stack else 0
-                cyc += 3
+                cyc += k_return
             elif op == _SHIFT:
                 n_ = x & 0xF
                 ac = ac >> n_ if x & 0x10 else (ac << n_) & 0xFFFF
                 pc += 1
-                cyc += 3
+                cyc += k_shift
             elif op == _OR:
                 ac |= mem[x]
                 pc += 1
-                cyc += 3
+                cyc += k_or
             elif op == _XOR:
                 ac ^= mem[x]
                 pc += 1
-                cyc += 3
+                cyc += k_xor
             elif op == _NOP:
                 pc += 1
-                cyc += 2
+                cyc += k_nop
             elif op == _ILOAD:
                 ac = mem[mem[x] & 1023]
                 pc += 1
-                cyc += 4
+                cyc += k_iload
             elif op == _ISTORE:
                 t = mem[x] & 1023
                 mem[t] = ac
                 ops[t] = dirty_
                 pc += 1
-                cyc += 5
+                cyc += k_istore
             elif op == _MULT:
                 b = mem[x]
                 p = (ac - 0x10000 if ac & 0x8000 else ac) * (b - 0x10000 if b & 0x8000 else b)
                 lo = p & 0xFFFF
                 hi = (p >> 16) & 0xFFFF
                 pc += 1
-                cyc += 3
+                cyc += k_mult
             elif op == _MLO:
                 ac = lo
                 pc += 1
-                cyc += 3
+                cyc += k_mlo
             elif op == _MHI:
                 ac = hi
                 pc += 1
-                cyc += 3
+                cyc += k_mhi
             elif op == _DIV:
                 ac, remai = divide(ac, mem[x])
                 pc += 1
-                cyc += 3
+                cyc += k_div
             elif op == _REM:
                 ac = remai
                 pc += 1
-                cyc += 3
+                cyc += k_rem
             elif op == _SHIFT2:
                 ac = shift_logical(ac, mem[x], False)
                 pc += 1
-                cyc += 3
+                cyc += k_shift2
             elif op == _SHIFT3:
                 ac = rotate(ac, mem[x])
                 pc += 1
-                cyc += 3
+                cyc += k_shift3
             elif op == halt_:  # JUMP to itself
-                cyc += 3
+                cyc += k_jump
                 n += 1
                 halted = True
                 if not stop_on_halt and cyc < limit:
-                    k = -(-(limit - cyc) // 3)   # the loop would run k more times
-                    cyc += 3 * k
+                    k = -(-(limit - cyc) // k_jump)   # the loop would run k more times
+                    cyc += k_jump * k
                     n += k
                 break
             elif op == wrap_:  # the slot after 1023: continue at 0

@@ -494,3 +494,11 @@ def test_run_and_step_agree_on_random_programs(seed, budget):
     while sliced.cycles < budget:
         sliced.run_until(min(budget, sliced.cycles + 7))
     assert state(sliced) == state(ref)
+
+
+def test_bench_program_runs_and_reports():
+    """The bench's program assembles and runs; no speed is asserted here."""
+    from scomp.bench_iss import measure
+    res = measure(0.05)
+    assert res["iss_instructions_per_s"] > 0 and res["iss_bench_instructions"] > 1000
+    assert res["iss_cycles_per_s"] > res["iss_instructions_per_s"]
