@@ -1,0 +1,204 @@
+"""Random SCOMP programs for the RTL-vs-ISS lock-step test, and the Python
+model of the test IO device of ``tb/hdl/scomp_tb.vhd``.
+
+Pure Python (no cocotb): ``tests/test_rtl_diff.py`` writes the programs as
+.mif files, ``tb/cocotb_diff.py`` runs them on both sides.
+
+A program is a whole 1024-word image, a function of its seed alone:
+
+* address 0..9: a prologue that picks a pseudo-random entry point from the
+  device's IN counter (which keeps counting across CPU resets) and jumps
+  there through a self-modified JUMP, so every restart explores new code;
+* everything else: random words. Most are instructions of every defined
+  opcode with random operands (addresses anywhere, so stores modify code;
+  IO ports mostly on the test device; garbage in unused operand bits), some
+  are reserved opcodes and plain random data (pointers beyond 1023 for
+  ILOAD/ISTORE come from those);
+* call chains 1..12 deep (``CALL next; RETURN`` per level), so the 8-entry
+  stack overflows and pops from empty, and counted loops.
+
+Random jumps never target their own address; a program holds 1..4
+deliberate halts (JUMP to itself), and self-modified code makes more. The
+runner resets the CPU on a halt, and every RESET_MIN..RESET_MAX instructions
+(which ends endless loops).
+"""
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass, field
+
+from scomp import isa
+
+DEV_REG_BASE = 0xF0
+DEV_REG_COUNT = 8
+DEV_REG_RESET = 0xF000
+DEV_IN_COUNTER = 0xE0
+PROLOGUE_WORDS = 10
+
+_OP = {op.mnemonic: op.code for op in isa.OPS}
+RESERVED_CODES = tuple(c for c in range(64) if c not in isa.BY_CODE)
+_JUMPS = ("JUMP", "JNEG", "JPOS", "JZERO", "CALL")
+# relative weights of the defined instructions in random code
+_WEIGHTS = {op.mnemonic: 3 for op in isa.OPS}
+_WEIGHTS.update({"JUMP": 1, "CALL": 2, "RETURN": 1, "IN": 4, "OUT": 4, "STORE": 4, "ISTORE": 3, "ILOAD": 3})
+_NAMES = tuple(_WEIGHTS)
+_CUM = tuple(_WEIGHTS[n] for n in _NAMES)
+
+
+@dataclass
+class TestDevice:
+    """The test top's IO device (an ``IoBus`` for the ISS): eight read/write
+    registers at 0xF0..0xF7 and, at 0xE0, the count of IN strobes before this
+    one. Unmapped addresses read 0 (the pull-down). Not reset with the CPU."""
+
+    regs: list[int] = field(default_factory=lambda: [DEV_REG_RESET + i for i in range(DEV_REG_COUNT)])
+    in_count: int = 0
+    log: list[tuple[str, int, int, int]] | None = None   # ("in"/"out", addr, value, cycle) when a list
+
+    def io_read(self, addr: int, cycle: int) -> int:
+        count = self.in_count
+        self.in_count = (count + 1) & 0xFFFF
+        if DEV_REG_BASE <= addr < DEV_REG_BASE + DEV_REG_COUNT:
+            value = self.regs[addr - DEV_REG_BASE]
+        elif addr == DEV_IN_COUNTER:
+            value = count
+        else:
+            value = 0
+        if self.log is not None:
+            self.log.append(("in", addr, value, cycle))
+        return value
+
+    def io_write(self, addr: int, value: int, cycle: int) -> None:
+        if DEV_REG_BASE <= addr < DEV_REG_BASE + DEV_REG_COUNT:
+            self.regs[addr - DEV_REG_BASE] = value & 0xFFFF
+        if self.log is not None:
+            self.log.append(("out", addr, value & 0xFFFF, cycle))
+
+
+def _enc(name: str, operand: int = 0) -> int:
+    return isa.encode(_OP[name], operand)
+
+
+def prologue() -> list[int]:
+    """Words 0..9: jump to ((INs so far * 0x2C5) mod 1024) | 0x10 via a stored JUMP
+    (bit 4 set keeps the entry out of the prologue)."""
+    return [
+        _enc("IN", DEV_IN_COUNTER),  # 0: AC = IN count (survives CPU resets)
+        _enc("MULT", 7),             # 1: {HI,LO} = count * K
+        _enc("MLO"),                 # 2
+        _enc("AND", 8),              # 3: AC = target address
+        _enc("OR", 9),               # 4: AC = JUMP (target | 0x10)
+        _enc("STORE", 6),            # 5
+        _enc("NOP"),                 # 6: rewritten: JUMP target
+        0x02C5,                      # 7: K (odd: count -> address is a permutation)
+        isa.ADDR_MASK,               # 8
+        _enc("JUMP", 0x010),         # 9
+    ]
+
+
+def _io_port(rng: random.Random) -> int:
+    pick = rng.random()
+    if pick < 0.55:
+        port = DEV_REG_BASE + rng.randrange(DEV_REG_COUNT)
+    elif pick < 0.7:
+        port = DEV_IN_COUNTER
+    else:
+        port = rng.randrange(256)                  # mostly unanswered
+    return port | (rng.randrange(4) << 8 if rng.random() < 0.2 else 0)   # IR[9:8] are not the port
+
+
+def random_instruction(rng: random.Random, addr: int) -> int:
+    """One random word for address ``addr``."""
+    pick = rng.random()
+    if pick < 0.08:
+        return isa.encode(rng.choice(RESERVED_CODES), rng.getrandbits(10))
+    if pick < 0.18:
+        return rng.getrandbits(16)                  # data (and whatever it decodes to)
+    name = rng.choices(_NAMES, _CUM)[0]
+    op = isa.BY_NAME[name]
+    kind = op.operand
+    if kind is isa.Operand.NONE:                     # the field is ignored; as a pointer
+        operand = 0 if rng.random() < 0.2 else rng.randrange(16, isa.MEM_WORDS)  # (ISTORE) keep 0 rare
+    elif kind is isa.Operand.IO:
+        operand = _io_port(rng)
+    elif kind is isa.Operand.ADDR:
+        if name in _JUMPS:
+            operand = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
+            while name == "JUMP" and operand == addr:
+                operand = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
+        elif name == "STORE":                        # rarely into the prologue
+            operand = rng.randrange(PROLOGUE_WORDS if rng.random() < 0.98 else 0, isa.MEM_WORDS)
+        else:
+            operand = rng.randrange(16 if rng.random() < 0.98 else 0, isa.MEM_WORDS)
+    else:  # IMM, SHIFT: any 10 bits (SHIFT ignores IR[9:5])
+        operand = rng.getrandbits(10)
+    return isa.encode(op.code, operand)
+
+
+def _free_run(rng: random.Random, taken: list[bool], length: int) -> int | None:
+    """A start address of ``length`` free words past the prologue, or None."""
+    for _ in range(50):
+        start = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS - length)
+        if not any(taken[start:start + length]):
+            for a in range(start, start + length):
+                taken[a] = True
+            return start
+    return None
+
+
+def random_program(seed: int) -> list[int]:
+    """The 1024-word image of random program ``seed``."""
+    rng = random.Random(seed)
+    words = [random_instruction(rng, a) for a in range(isa.MEM_WORDS)]
+    words[:PROLOGUE_WORDS] = prologue()
+    taken = [a < PROLOGUE_WORDS for a in range(isa.MEM_WORDS)]
+    # call chains: level i is `CALL <level i+1>; RETURN`, the deepest `RETURN`
+    for _ in range(rng.randint(6, 12)):
+        depth = rng.randint(1, 12)
+        starts = [_free_run(rng, taken, 2) for _ in range(depth)]
+        starts = [s for s in starts if s is not None]
+        for i, s in enumerate(starts):
+            if i + 1 < len(starts):
+                words[s] = _enc("CALL", starts[i + 1])
+                words[s + 1] = _enc("RETURN")
+            else:
+                words[s] = _enc("RETURN")
+        if starts:                                   # enter the chain from a few places
+            for _ in range(3):
+                a = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
+                if not taken[a]:
+                    words[a] = _enc("CALL", starts[0])
+    # counted loops: LOADI n; <body>; ADDI -1; JPOS body
+    for _ in range(rng.randint(3, 8)):
+        body = rng.randint(0, 3)
+        start = _free_run(rng, taken, body + 3)
+        if start is None:
+            continue
+        words[start] = _enc("LOADI", rng.randint(1, 40))
+        for i in range(body):                        # AC-neutral bodies: the loop ends
+            a = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
+            words[start + 1 + i] = rng.choice(
+                (_enc("STORE", a), _enc("OUT", _io_port(rng) & 0xFF), _enc("NOP"), _enc("MULT", a)))
+        words[start + 1 + body] = _enc("ADDI", -1 & 0x3FF)
+        words[start + 2 + body] = _enc("JPOS", start + 1)
+    # a few halts (JUMP to itself): the runner restarts the CPU when one executes
+    for _ in range(rng.randint(1, 4)):
+        a = _free_run(rng, taken, 1)
+        if a is not None:
+            words[a] = _enc("JUMP", a)
+    return words
+
+
+RESET_MIN = 100
+RESET_MAX = 1500
+
+
+class ResetSchedule:
+    """When the runner resets the CPU: every RESET_MIN..RESET_MAX
+    instructions (random, from the program's seed), which ends endless loops."""
+
+    def __init__(self, seed: int) -> None:
+        self._rng = random.Random(seed * 7919 + 17)
+
+    def next_interval(self) -> int:
+        return self._rng.randint(RESET_MIN, RESET_MAX)
