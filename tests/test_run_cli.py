@@ -177,3 +177,16 @@ def test_example_board_demo():
     assert res["halted"]
     assert res["board"] == {"lcd": ["KEY2" + " " * 12, " " * 16], "hex": "002202D0", "ledr": 0x00F0, "ledg": 0x02}
     assert 50_000 <= res["cycles"] < 50_100        # waits 5 ticks of the 10 Hz TIMER at 100 kHz
+
+
+def test_rtl_engine_import_failure_is_a_user_error(monkeypatch, prog):
+    import argparse
+
+    from scomp.errors import UserError
+    from scomp.runner import cli_run
+
+    monkeypatch.setitem(sys.modules, "tb.run_rtl", None)      # makes the import fail
+    args = argparse.Namespace(program=str(prog), engine="rtl", max_cycles=1000, clk_hz=100_000,
+                              switches=0, json=True, trace=None, waves=None)
+    with pytest.raises(UserError, match="RTL engine is not available"):
+        cli_run(args)
