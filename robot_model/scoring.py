@@ -16,12 +16,16 @@ Definitions, including where the spec is silent (docs/robot-model.md):
   complete it; the bisector is crossed halfway round an outside corner and
   during the turn at an inside one, and reduces to the plain rule for a straight
   continuation.  The crossing only counts within ``REACH_CM`` of the end point
-  (a robot lost far away does not complete sections).  Sections complete only
-  in order; completeness is the share completed.
+  (a robot lost far away does not complete sections; the seed's firmware rounds
+  outside corners wide, crossing the bisector up to about 90 cm out) and on the
+  run's side of the section's line (a robot that went through a gap to the
+  far side of the wall does not).  Sections complete only in order;
+  completeness is the share completed.
 * **Accuracy.** While section ``k`` is the current one (the first not
   completed), every plant step is a sample: the perpendicular distance from
   the side sonar (sensor 5 for a right wall, 0 for a left) to the section's
-  line, kept when that sonar's projection on the section lies at least
+  line, signed (negative on the far side of the wall, so it can never look
+  accurate from there), kept when that sonar's projection on the section lies at least
   ``corner_margin_cm`` from both ends.  The section earns the bonus when it is
   completed, has at least one sample, and every sample is within
   ``wall_distance_cm +- tolerance_cm``.  Accuracy is the share of all sections
@@ -129,8 +133,17 @@ class Scorer:
                 if np.hypot(*d) < 1e-6:        # a hairpin: fall back to the section's direction
                     d = self.u[k]
             self.cross_dir[k] = d / np.hypot(*d)
+        # +1 when the robot belongs on the left of the wall's direction (a right-wall run), else -1
+        self.side_sign = 1.0 if self.run.side == "right" else -1.0
         self.cum = np.concatenate([[0.0], np.cumsum(self.length)])
         self.sections = [SectionStats(k, float(self.length[k])) for k in range(n)]
+        # plain Python floats for the per-step arithmetic (numpy scalars are slow)
+        self._a = self.a.tolist()
+        self._b = self.b.tolist()
+        self._u = self.u.tolist()
+        self._len = self.length.tolist()
+        self._cum = self.cum.tolist()
+        self._cross = self.cross_dir.tolist()
         self.best_progress = -math.inf
         self.t_best = 0.0
         self.samples = 0
@@ -143,16 +156,21 @@ class Scorer:
     def progress_cm(self, x: float, y: float) -> float:
         k = self.current
         if k >= self.n_sections:
-            return float(self.cum[-1])
-        s = (x - self.a[k, 0]) * self.u[k, 0] + (y - self.a[k, 1]) * self.u[k, 1]
-        return float(self.cum[k] + min(max(s, 0.0), self.length[k]))
+            return self._cum[-1]
+        a, u = self._a[k], self._u[k]
+        s = (x - a[0]) * u[0] + (y - a[1]) * u[1]
+        return self._cum[k] + min(max(s, 0.0), self._len[k])
 
     def _passed(self, k: int, x: float, y: float) -> bool:
-        ex, ey = self.b[k]
+        ex, ey = self._b[k]
         dx, dy = x - ex, y - ey
         if dx * dx + dy * dy > self.reach_cm * self.reach_cm:
             return False
-        return dx * self.cross_dir[k, 0] + dy * self.cross_dir[k, 1] > 0.0
+        u = self._u[k]
+        if self.side_sign * (u[0] * dy - u[1] * dx) <= 0.0:   # on the wrong side of the wall
+            return False
+        c = self._cross[k]
+        return dx * c[0] + dy * c[1] > 0.0
 
     def update(self, t_start: float, t: float, x_cm: float, y_cm: float, theta: float,
                moving: bool, collided: bool) -> str | None:
@@ -180,11 +198,13 @@ class Scorer:
             sx, sy = self.side_sensor_xy_cm
             px = x_cm + c * sx - s * sy
             py = y_cm + s * sx + c * sy
-            wx, wy = px - self.a[k, 0], py - self.a[k, 1]
-            along = wx * self.u[k, 0] + wy * self.u[k, 1]
-            dist = abs(wx * self.u[k, 1] - wy * self.u[k, 0])
+            a, u = self._a[k], self._u[k]
+            wx, wy = px - a[0], py - a[1]
+            along = wx * u[0] + wy * u[1]
+            # signed: positive on the run's side of the wall, negative beyond it
+            dist = self.side_sign * (u[0] * wy - u[1] * wx)
             m = run.corner_margin_cm
-            inside = m <= along <= self.length[k] - m
+            inside = m <= along <= self._len[k] - m
             if inside:
                 self.sections[k].add(dist, run.wall_distance_cm)
             self.last = Sample(k, dist, inside)

@@ -181,21 +181,16 @@ class CosimSession:
         self._keys_now = KEYS_RELEASED
         self._record(0.0)
 
-        # waves
+        # waves: the VCD is opened at the first step, so a fresh session pickles
+        # (tb.rtl_engine sends it to the simulator process that way)
         self.vcd = None
-        if self.waves:
-            from tb.plant_vcd import PlantVcd
-            self.vcd = PlantVcd(self.out_dir / "plant.vcd", _VCD_SIGNALS,
-                                comment=f"{self.course.name} / {self.run.name}, seed {self.seed}")
-            self._vcd_sample()
 
-        # progress
-        if progress is None:
-            progress = _isatty(sys.stderr)
-        self._progress = bool(progress)
+        # progress (decided here, in the parent process of any engine)
+        self.progress = bool(_isatty(sys.stderr) if progress is None else progress)
         self._progress_tty = _isatty(sys.stderr)
-        self._progress_next = time.perf_counter() + (0.25 if self._progress_tty else 5.0)
+        self._progress_next = 0.0
         self._progress_shown = False
+        self._started = False
 
     @classmethod
     def from_spec(cls, spec: dict[str, Any]) -> "CosimSession":
@@ -203,6 +198,26 @@ class CosimSession:
         return cls(s.pop("course"), s.pop("run"), **s)
 
     # ------------------------------------------------------------ engine API
+    @property
+    def time_limit_s(self) -> float:
+        """The run's time limit (simulated seconds)."""
+        return self.run.time_limit_s
+
+    def __getstate__(self) -> dict:
+        if self.vcd is not None:
+            raise RuntimeError("a CosimSession can be pickled only before its first step")
+        return self.__dict__.copy()
+
+    def _start(self) -> None:
+        self._started = True
+        self._perf0 = time.perf_counter()
+        self._progress_next = self._perf0 + (0.25 if self._progress_tty else 5.0)
+        if self.waves:
+            from tb.plant_vcd import PlantVcd
+            self.vcd = PlantVcd(self.out_dir / "plant.vcd", _VCD_SIGNALS,
+                                comment=f"{self.course.name} / {self.run.name}, seed {self.seed}")
+            self._vcd_sample()
+
     @property
     def t_s(self) -> float:
         """Simulated time at the start of the coming step."""
@@ -231,6 +246,8 @@ class CosimSession:
         over it, record and score.  False once the run has ended."""
         if self.ended:
             raise RuntimeError("advance() after the run has ended")
+        if not self._started:
+            self._start()
         t0 = self.t_s
         p = self.plant
         p.step(self.step_ns, self._cmd[0], self._cmd[1], self._sonaren)
@@ -254,17 +271,18 @@ class CosimSession:
             self._record(t1)
         if self.vcd is not None:
             self._vcd_sample()
-        if self._progress and time.perf_counter() >= self._progress_next:
+        if self.progress and time.perf_counter() >= self._progress_next:
             self._show_progress()
         return not self.ended
 
-    def finish(self, *, cycles: int, wall_s: float, engine: str) -> dict:
-        """Write the run's files and return its result (the result.json dict)."""
+    def finish(self, *, cycles: int, wall_s: float, engine: str, extra: dict | None = None) -> dict:
+        """Write the run's files and return its result (the result.json dict).
+        ``extra``: engine-specific figures added to the result (e.g. instructions)."""
         if not self.ended:
             self.scorer.abort(self.t_s)
             self.ended = True
             self._record(self.t_s)
-        if self._progress and self._progress_shown:
+        if self.progress and self._progress_shown:
             self._show_progress(final=True)
         sc = self.scorer
         summ = sc.summary()
@@ -291,6 +309,8 @@ class CosimSession:
                     "walls_touched": sorted({self.course.walls[int(self.course.segment_wall[j])].label
                                              for j in self.plant.hit_walls}) if self.plant.collided else []},
         }
+        if extra:
+            result.update({k: v for k, v in extra.items() if k not in result})
         self.result = result
         d = self.out_dir
         d.mkdir(parents=True, exist_ok=True)
@@ -302,7 +322,9 @@ class CosimSession:
         if self.vcd is not None:
             self.vcd.close(self.step_index * self.step_ns)
             from tb.plant_vcd import finalize_waves
-            finalize_waves(d, since=self.t_wall0)
+            # under GHDL the RTL's rtl.vcd is still being written: the caller
+            # merges it after the simulator has exited (finalize_waves again)
+            finalize_waves(d, since=self.t_wall0, merge_rtl=(engine != "rtl"))
         import json
         atomic_write(d / "result.json", json.dumps(result, indent=1) + "\n")
         return result

@@ -1,0 +1,147 @@
+"""``scomp sim``: co-simulate firmware driving the AmigoBot round a course.
+
+Resolves the course (a name in ``courses/`` or a path) and checks it, and the
+robot file, before anything runs; assembles the firmware (default
+``firmware/wallfollow.asm``; a ``.mif`` is taken as it is); runs every run of
+the course (or the one named) with the chosen engine; prints a results table
+in the shape of the seed's Table 1 and leaves each run's files in
+``<out>/<course>/<run>/`` (result.json, trajectory.csv, path.png, board.log,
+and with ``--waves`` plant.vcd, rtl.vcd, waves.gtkw).
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Sequence
+
+from scomp import ROOT
+from scomp.errors import UserError
+
+DEFAULT_FIRMWARE = "firmware/wallfollow.asm"
+DEFAULT_CLK_HZ = 100_000
+DEFAULT_OUT = "build/sim"
+
+
+def _firmware_path(name: str | None) -> Path:
+    if not name:
+        return ROOT / DEFAULT_FIRMWARE
+    p = Path(name)
+    if not p.is_file() and not p.is_absolute() and (ROOT / p).is_file():
+        p = ROOT / p
+    if not p.is_file():
+        raise UserError(f"{name}: no such firmware file")
+    return p
+
+
+def _label(p: Path) -> str:
+    """How result.json names the firmware: relative to the repository or the
+    working directory when it is inside one of them."""
+    for base in (ROOT, Path.cwd()):
+        try:
+            return str(p.resolve().relative_to(base.resolve()))
+        except ValueError:
+            pass
+    return str(p)
+
+
+def load_firmware(path: Path, mif_dir: Path) -> tuple[list[int], Path]:
+    """The firmware's 1024 words and a .mif of it (written to ``mif_dir`` when
+    the source is assembly)."""
+    from scomp import mif
+    if path.suffix.lower() == ".mif":
+        return list(mif.read_mif(path)), path
+    from scomp.asm import assemble_file
+    prog = assemble_file(path)
+    out = mif_dir / (path.stem + ".mif")
+    mif_dir.mkdir(parents=True, exist_ok=True)
+    mif.write_files_atomically({out: prog.mif_text()})
+    return list(prog.words), out
+
+
+def _mmss(t: float | None) -> str:
+    if t is None:
+        return "-"
+    s = int(round(t))
+    return f"{s // 60}:{s % 60:02d}"
+
+
+def format_table(results: Sequence[dict], title: str | None = None) -> str:
+    """A results table in the shape of the seed's Table 1: one row per run
+    (completeness, accuracy, time m:ss), the outcome beside it, and the total
+    time.  Rows are labelled by run, or by ``course / run`` when the results
+    come from more than one course."""
+    results = list(results)
+    if not results:
+        return "(no runs)\n"
+    courses = {r.get("course") for r in results}
+    many = len(courses) > 1
+    labels = [f"{r.get('course')} / {r.get('run')}" if many else str(r.get("run")) for r in results]
+    w = max([len("Total Time")] + [len(s) for s in labels]) + 2
+    if title is None:
+        first = results[0]
+        title = (f"Results of wall following: {', '.join(sorted(map(str, courses)))}  "
+                 f"({first.get('firmware')}, engine {first.get('engine', '?')}, seed {first.get('seed')}"
+                 f", {first.get('clk_hz')} Hz)")
+    head = (f"{'':<{w}}{'Completeness (%)':>18}{'Accuracy (%)':>14}{'Time (min:sec)':>16}"
+            f"   Outcome")
+    lines = [title, head, "-" * (len(head) + 12)]
+    total = 0.0
+    for lab, r in zip(labels, results):
+        t = r.get("time_s")
+        total += t or 0.0
+        out = r.get("outcome", "?")
+        extra = ""
+        if out != "finished":
+            done = sum(1 for s in r.get("sections", []) if s.get("completed"))
+            extra = f" ({done}/{len(r.get('sections', []))} sections, at {r.get('sim_time_s', 0):.1f} s)"
+        lines.append(f"{lab:<{w}}{r.get('completeness_pct', 0):>17.0f}%{r.get('accuracy_pct', 0):>13.0f}%"
+                     f"{_mmss(t):>16}   {out}{extra}")
+    lines.append(f"{'Total Time':<{w}}{'':>18}{'':>14}{_mmss(total):>16}")
+    return "\n".join(lines) + "\n"
+
+
+def cli_sim(args) -> int:
+    from robot_model.config import load_robot
+    from robot_model.course import load_course
+    from tb.cosim_core import CosimSession, run_dir
+
+    robot = load_robot(args.robot)
+    robot.preset(args.sonar)                            # an unknown preset fails now
+    course = load_course(args.course, robot)
+    runs = [course.run(args.run_name)] if getattr(args, "run_name", None) else list(course.runs)
+    fw = _firmware_path(args.firmware)
+    out_root = Path(args.out or DEFAULT_OUT)
+    clk_hz = args.clk_hz if args.clk_hz is not None else DEFAULT_CLK_HZ
+    if args.switches is not None and not 0 <= args.switches <= 0xFFFF:
+        raise UserError(f"--switches {args.switches:#x}: must be 0..0xFFFF (SW15..SW0)")
+    engine = getattr(args, "engine", None) or "rtl"
+    words, mif_path = load_firmware(fw, out_root / course.safe_name)
+
+    results = []
+    for run in runs:
+        out_dir = run_dir(out_root, course, run)
+        session = CosimSession(course, run, firmware=_label(fw), robot_file=robot.path,
+                               sonar_preset=args.sonar, seed=args.seed, clk_hz=clk_hz,
+                               out_dir=out_dir, waves=args.waves,
+                               progress=False if args.quiet else None, switches=args.switches)
+        if engine == "iss":
+            from tb.iss_engine import run_session_iss
+            result = run_session_iss(session, words)
+        else:
+            from tb.rtl_engine import run_session_rtl
+            result = run_session_rtl(session, mif_path)
+            if args.waves:
+                from tb.plant_vcd import finalize_waves
+                finalize_waves(out_dir, since=session.t_wall0)
+        results.append(result)
+        if args.json:
+            print(json.dumps(result), flush=True)
+    table = format_table(results)
+    print(table, end="", file=sys.stderr if args.json else sys.stdout)
+    if not args.json:
+        where = out_root / course.safe_name
+        print(f"outputs: {os.path.relpath(where) if not where.is_absolute() else where}/<run>/"
+              f" (result.json, trajectory.csv, path.png, board.log{', waves.gtkw' if args.waves else ''})")
+    return 0
