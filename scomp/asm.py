@@ -28,7 +28,7 @@ from scomp.errors import UserError
 __all__ = [
     "AsmErrors", "ListingLine", "Program", "Symbol",
     "assemble", "assemble_file", "cli_asm", "format_listing", "format_symbols",
-    "parse_number", "shift_field",
+    "parse_number", "read_source", "shift_field",
 ]
 
 DIRECTIVES = ("ORG", "DW", "EQU")

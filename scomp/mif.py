@@ -18,7 +18,6 @@ toolchain uses (temp files beside the targets, then renames).
 from __future__ import annotations
 
 import os
-import re
 import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
