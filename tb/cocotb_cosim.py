@@ -61,7 +61,7 @@ async def cosim(dut):
             pass
     from tb.board_view import read_view
 
-    step_ns = int(round(session.step_s * 1e9))
+    step_ns = int(session.step_ns)
     writer = _PortWriter(dut)
     wall0 = time.perf_counter()
     _apply(writer, session.inputs())

@@ -13,9 +13,7 @@ from pathlib import Path
 
 from scomp.errors import UserError
 from tb import ghdl
-
-BOARD_TOP = "board_sim"
-BOARD_BUILD = "board"
+from tb.run_rtl import BOARD_BUILD, BOARD_TOP, build_board
 
 #: signals dumped with --waves (GHDL --read-wave-opt syntax); the plant has its own VCD.
 WAVE_SIGNALS = """\
@@ -41,17 +39,6 @@ $ version 1.1
 /board_sim/board/cpu/state
 /board_sim/board/io_*
 """
-
-
-def board_sources() -> list[Path]:
-    """Every synthesizable file plus the simulation wrapper and the LCD model."""
-    srcs = sorted(ghdl.RTL.glob("*.vhd"))
-    srcs += ghdl.rtl("tb/board_sim.vhd", "tb/hd44780_model.vhd")
-    return srcs
-
-
-def build_board() -> Path:
-    return ghdl.build(BOARD_BUILD, BOARD_TOP, board_sources(), quiet=True)
 
 
 def run_session_rtl(session, mif_path: Path) -> dict:
