@@ -1,0 +1,144 @@
+"""``make bench``: every performance figure, measured side by side in one run.
+
+* ``bare_cycles_per_s``: GHDL alone on the board RTL (``tb/hdl/bench_board.vhd``:
+  board_sim with a VHDL stand-in for the robot, no Python, no VPI) running the
+  default firmware for ``--bare-s`` simulated seconds.
+* ``rtl_cycles_per_s``: the full co-simulation (GHDL + cocotb + the Python
+  plant) on the demo course, SCOMP clocks per wall second inside the run loop.
+* ``harness_efficiency``: their ratio (1.0 = Python costs nothing).
+* ``demo_rtf``: simulated seconds per wall second over the demo's runs (inside
+  the loop); ``demo_rtf_end_to_end`` also counts process start, build check and
+  writing the outputs.
+* ``iss_instructions_per_s``: the instruction-set simulator alone.
+
+Writes ``build/bench.json`` (atomically) and prints a table.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from scomp import ROOT
+from tb import ghdl
+
+BENCH_TOP = "bench_board"
+
+
+def _firmware_mif(firmware: Path, out: Path) -> Path:
+    from scomp.asm import assemble
+    from scomp.mif import write_mif
+
+    prog = assemble(firmware.read_text(), str(firmware))
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_mif(out, prog.words)
+    return out
+
+
+def bare_board(mif: Path, clk_hz: int, sim_s: float) -> dict:
+    """Time ``ghdl -r bench_board`` for ``sim_s`` simulated seconds (no Python)."""
+    from tb.run_rtl import board_sources
+
+    folder = ghdl.build("bench_board", BENCH_TOP, board_sources() + ghdl.rtl("tb/bench_board.vhd"), quiet=True)
+    cmd = ["ghdl", "-r", *ghdl.STD_ARGS, "--work=top", BENCH_TOP,
+           f"-gMEM_INIT_FILE={mif.resolve()}", f"-gCLK_HZ={clk_hz}",
+           f"--stop-time={int(sim_s * 1000)}ms"]
+    env = dict(os.environ, GHDL_BACKEND=ghdl.backend())
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=folder, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        raise RuntimeError(f"bench_board failed:\n{proc.stdout}\n{proc.stderr}")
+    cycles = sim_s * clk_hz
+    return {"bare_cycles_per_s": cycles / wall, "bare_sim_s": sim_s, "bare_wall_s": wall}
+
+
+def cosim_demo(firmware: Path, clk_hz: int, engine: str, out: Path) -> dict:
+    """Run ``scomp sim --course demo`` and collect cycles and wall times of its runs."""
+    cmd = [sys.executable, "-m", "scomp.cli", "sim", "--course", "demo", "--firmware", str(firmware),
+           "--clk-hz", str(clk_hz), "--engine", engine, "--out", str(out), "--json", "--quiet"]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    wall_total = time.perf_counter() - t0
+    results = [json.loads(l) for l in proc.stdout.splitlines() if l.startswith("{")]
+    if proc.returncode != 0 or not results:
+        raise RuntimeError(f"scomp sim failed:\n{proc.stdout}\n{proc.stderr}")
+    cycles = sum(r["cycles"] for r in results)
+    wall = sum(r["wall_s"] for r in results)
+    sim_s = cycles / clk_hz
+    return {
+        "cycles_per_s": cycles / wall,
+        "rtf": sim_s / wall,
+        "rtf_end_to_end": sim_s / wall_total,
+        "sim_s": sim_s,
+        "wall_s": wall,
+        "wall_s_end_to_end": wall_total,
+        "runs": [{k: r.get(k) for k in ("run", "outcome", "time_s", "cycles", "wall_s")} for r in results],
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m tb.bench", description=__doc__.splitlines()[0])
+    p.add_argument("--out", default=str(ROOT / "build" / "bench.json"))
+    p.add_argument("--clk-hz", type=int, default=100_000)
+    p.add_argument("--firmware", default=str(ROOT / "firmware" / "wallfollow.asm"))
+    p.add_argument("--bare-s", type=float, default=30.0, help="simulated seconds of the bare-GHDL run")
+    p.add_argument("--skip-iss-sim", action="store_true", help="do not also time the demo on the ISS engine")
+    args = p.parse_args(argv)
+
+    from scomp.bench_iss import measure
+
+    firmware = Path(args.firmware)
+    work = ROOT / "build" / "bench"
+    mif = _firmware_mif(firmware, work / "firmware.mif")
+    print(f"bench: GHDL back end {ghdl.backend()}, CLK_HZ {args.clk_hz}", file=sys.stderr)
+
+    print("bench: bare GHDL board ...", file=sys.stderr)
+    bare = bare_board(mif, args.clk_hz, args.bare_s)
+    print("bench: co-simulation of the demo on the RTL ...", file=sys.stderr)
+    rtl = cosim_demo(firmware, args.clk_hz, "rtl", work / "sim_rtl")
+    iss_sim = None
+    if not args.skip_iss_sim:
+        print("bench: co-simulation of the demo on the ISS ...", file=sys.stderr)
+        iss_sim = cosim_demo(firmware, args.clk_hz, "iss", work / "sim_iss")
+    print("bench: ISS alone ...", file=sys.stderr)
+    iss = measure(2.0)
+
+    result = {
+        "clk_hz": args.clk_hz,
+        "rtl_cycles_per_s": round(rtl["cycles_per_s"]),
+        "bare_cycles_per_s": round(bare["bare_cycles_per_s"]),
+        "harness_efficiency": round(rtl["cycles_per_s"] / bare["bare_cycles_per_s"], 3),
+        "demo_rtf": round(rtl["rtf"], 2),
+        "iss_instructions_per_s": round(iss["iss_instructions_per_s"]),
+        "demo_rtf_end_to_end": round(rtl["rtf_end_to_end"], 2),
+        "demo_sim_s": round(rtl["sim_s"], 2),
+        "demo_wall_s": round(rtl["wall_s"], 2),
+        "demo_runs": rtl["runs"],
+        "bare_sim_s": bare["bare_sim_s"],
+        "bare_wall_s": round(bare["bare_wall_s"], 2),
+        "iss_demo_rtf": round(iss_sim["rtf"], 1) if iss_sim else None,
+        "ghdl_backend": ghdl.backend(),
+        "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version()},
+        "firmware": str(firmware.relative_to(ROOT) if firmware.is_absolute() and ROOT in firmware.parents else firmware),
+    }
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, indent=2) + "\n")
+    tmp.replace(out)
+    w = max(len(k) for k in result)
+    for k, v in result.items():
+        if k not in ("demo_runs", "machine"):
+            print(f"{k:<{w}}  {v}")
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
