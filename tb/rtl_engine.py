@@ -45,6 +45,7 @@ def run_session_rtl(session, mif_path: Path) -> dict:
     """Run ``session`` to its end on the RTL with the firmware image ``mif_path``."""
     build_board()
     out_dir = Path(session.out_dir).resolve()
+    session.out_dir = out_dir  # the simulator runs in the build folder
     out_dir.mkdir(parents=True, exist_ok=True)
     pkl = out_dir / ".session.pkl"
     result_path = out_dir / ".rtl_result.json"
