@@ -266,7 +266,8 @@ def load_course(name_or_path: str | Path, robot: RobotConfig | None = None) -> C
         if isinstance(fol, str):
             if fol not in ids:
                 known = ", ".join(repr(k) for k in ids) or "none"
-                raise c.fail(f"{key}.follow", f"unknown wall {fol!r} (wall ids: {known})")
+                raise c.fail(f"{key}.follow", f"unknown wall {fol!r} (wall ids: {known}; "
+                             f"or a 0-based index 0..{len(walls) - 1})")
             follow = ids[fol]
         else:
             if not 0 <= fol < len(walls):

@@ -282,7 +282,7 @@ class CosimSession:
             self.scorer.abort(self.t_s)
             self.ended = True
             self._record(self.t_s)
-        if self.progress and self._progress_shown:
+        if self.progress:
             self._show_progress(final=True)
         sc = self.scorer
         summ = sc.summary()

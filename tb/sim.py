@@ -114,6 +114,8 @@ def cli_sim(args) -> int:
     fw = _firmware_path(args.firmware)
     out_root = Path(args.out or DEFAULT_OUT)
     clk_hz = args.clk_hz if args.clk_hz is not None else DEFAULT_CLK_HZ
+    if clk_hz <= 0 or clk_hz % 10:
+        raise UserError(f"--clk-hz {clk_hz}: must be a positive multiple of 10 (the TIMER divides it by 10)")
     if args.switches is not None and not 0 <= args.switches <= 0xFFFF:
         raise UserError(f"--switches {args.switches:#x}: must be 0..0xFFFF (SW15..SW0)")
     engine = getattr(args, "engine", None) or "rtl"

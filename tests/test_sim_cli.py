@@ -1,0 +1,86 @@
+"""``scomp sim`` with the ISS engine, the results table, and its refusals."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from scomp.cli import main
+from tb.sim import format_table
+
+RESULTS = [
+    {"course": "demo", "run": "Right Wall", "firmware": "fw.asm", "engine": "iss", "seed": 1,
+     "clk_hz": 100000, "outcome": "finished", "completeness_pct": 100.0, "accuracy_pct": 100.0,
+     "time_s": 83.2, "sim_time_s": 84.2, "sections": [{"completed": True}] * 5},
+    {"course": "demo", "run": "Left Wall", "firmware": "fw.asm", "engine": "iss", "seed": 1,
+     "clk_hz": 100000, "outcome": "collision", "completeness_pct": 40.0, "accuracy_pct": 0.0,
+     "time_s": 352.0, "sim_time_s": 353.0,
+     "sections": [{"completed": True}] * 2 + [{"completed": False}] * 3},
+]
+
+
+def test_table_has_the_shape_of_the_seeds_table_1():
+    t = format_table(RESULTS)
+    lines = t.splitlines()
+    assert "Completeness (%)" in lines[1] and "Accuracy (%)" in lines[1] and "Time (min:sec)" in lines[1]
+    right = next(l for l in lines if l.startswith("Right Wall"))
+    left = next(l for l in lines if l.startswith("Left Wall"))
+    total = next(l for l in lines if l.startswith("Total Time"))
+    assert right.split()[2:6] == ["100%", "100%", "1:23", "finished"]
+    assert left.split()[2:6] == ["40%", "0%", "5:52", "collision"] and "2/5 sections" in left
+    assert total.split()[-1] == "7:15"
+    assert "demo" in lines[0] and "fw.asm" in lines[0]
+
+
+def test_table_labels_rows_by_course_when_mixed():
+    t = format_table([RESULTS[0], dict(RESULTS[1], course="straight")])
+    assert "demo / Right Wall" in t and "straight / Left Wall" in t
+    assert format_table([]) == "(no runs)\n"
+
+
+def test_sim_iss_one_run(tmp_path, capsys):
+    rc = main(["sim", "--course", "straight", "--run", "Right Wall", "--engine", "iss",
+               "--out", str(tmp_path), "--json", "--quiet", "--seed", "4"])
+    assert rc == 0
+    cap = capsys.readouterr()
+    lines = [l for l in cap.out.splitlines() if l.startswith("{")]
+    assert len(lines) == 1 and cap.out.strip() == lines[0]        # only JSON on stdout
+    r = json.loads(lines[0])
+    assert r["run"] == "Right Wall" and r["engine"] == "iss" and r["seed"] == 4
+    assert r["firmware"] == "firmware/wallfollow.asm" and r["instructions"] > 0
+    assert r["cycles"] == r["steps"] * 500
+    d = tmp_path / "straight" / "Right_Wall"
+    assert json.loads((d / "result.json").read_text()) == r
+    assert (d / "path.png").is_file() and (d / "board.log").is_file()
+    assert (tmp_path / "straight" / "wallfollow.mif").is_file()
+    assert "Completeness (%)" in cap.err                            # the table went to stderr
+    # the seed's start-up shows on the board: RDY!, then KEY2 after KEY3, then the side
+    log = (d / "board.log").read_text()
+    assert "RDY!" in log and "KEY2" in log and "RGHT" in log
+
+
+@pytest.mark.parametrize("argv,msg", [
+    (["--course", "nosuch"], "no course named 'nosuch'"),
+    (["--course", "demo", "--run", "Middle"], "no run named 'Middle'"),
+    (["--course", "demo", "--sonar", "perfect"], "unknown sonar preset 'perfect'"),
+    (["--course", "demo", "--firmware", "nosuch.asm"], "nosuch.asm: no such firmware file"),
+    (["--course", "demo", "--robot", "nosuch.toml"], "no such robot description file"),
+    (["--course", "demo", "--clk-hz", "12345"], "multiple of 10"),
+])
+def test_sim_refuses_bad_input_before_running(tmp_path, capsys, argv, msg):
+    rc = main(["sim", *argv, "--engine", "iss", "--out", str(tmp_path), "--quiet", "--run", "Right Wall"]
+              if "--run" not in argv else ["sim", *argv, "--engine", "iss", "--out", str(tmp_path), "--quiet"])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert msg in err and "Traceback" not in err
+    assert not list(tmp_path.rglob("result.json"))
+
+
+def test_bad_firmware_source_is_a_user_error(tmp_path, capsys):
+    fw = tmp_path / "bad.asm"
+    fw.write_text("  LOAD nowhere\n  FROB 3\n")
+    rc = main(["sim", "--course", "straight", "--firmware", str(fw), "--engine", "iss",
+               "--out", str(tmp_path / "o"), "--quiet"])
+    assert rc == 2
+    err = capsys.readouterr().err
+    assert "bad.asm" in err and "Traceback" not in err
