@@ -245,7 +245,7 @@ def write_gtkw(path: Path, dumpfile: str, plant_scope: list[str],
     atomic_write(path, "\n".join(lines))
 
 
-def finalize_waves(out_dir: Path, *, since: float = 0.0) -> Path | None:
+def finalize_waves(out_dir: Path, *, since: float = 0.0, merge_rtl: bool = True) -> Path | None:
     """Write ``waves.gtkw`` for what is in ``out_dir``: the merged ``cosim.vcd``
     when an ``rtl.vcd`` newer than ``since`` (a time.time()) sits beside
     ``plant.vcd``, else ``plant.vcd`` alone.  Returns the dump it opens."""
@@ -254,7 +254,7 @@ def finalize_waves(out_dir: Path, *, since: float = 0.0) -> Path | None:
     rtl = out_dir / "rtl.vcd"
     if not plant.is_file():
         return None
-    if rtl.is_file() and rtl.stat().st_mtime >= since and rtl.stat().st_size > 0:
+    if merge_rtl and rtl.is_file() and rtl.stat().st_mtime >= since and rtl.stat().st_size > 0:
         merged = out_dir / "cosim.vcd"
         vars_ = merge_vcd(rtl, plant, merged)
         write_gtkw(out_dir / "waves.gtkw", merged.name, ["plant"], vars_)
