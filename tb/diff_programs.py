@@ -51,6 +51,8 @@ class TestDevice:
     registers at 0xF0..0xF7 and, at 0xE0, the count of IN strobes before this
     one. Unmapped addresses read 0 (the pull-down). Not reset with the CPU."""
 
+    __test__ = False  # not a pytest test class
+
     regs: list[int] = field(default_factory=lambda: [DEV_REG_RESET + i for i in range(DEV_REG_COUNT)])
     in_count: int = 0
     log: list[tuple[str, int, int, int]] | None = None   # ("in"/"out", addr, value, cycle) when a list

@@ -25,6 +25,7 @@ entity scomp_tb is
     ac_o       : out std_logic_vector(15 downto 0);
     ir_o       : out std_logic_vector(15 downto 0);
     fetch_o    : out std_logic;
+    fetch_obs_o : out std_logic;                     -- fetch_o, in the same delta as obs_o
     halt_o     : out std_logic;
     io_addr_o  : out std_logic_vector(7 downto 0);
     io_data_o  : out std_logic_vector(15 downto 0);  -- the resolved bus, as a peripheral sees it
@@ -59,6 +60,7 @@ architecture sim of scomp_tb is
   signal ac       : std_logic_vector(15 downto 0);
   signal ir       : std_logic_vector(15 downto 0);
   signal halt     : std_logic;
+  signal fetch    : std_logic;
   signal regs     : regs_t := reg_init;
   signal in_count : natural range 0 to 65535 := 0;
 begin
@@ -70,7 +72,7 @@ begin
     port map (
       clk_i => clk, rstn_i => rstn_i,
       io_addr_o => io_addr, io_data_io => io_data, io_cycle_o => io_cycle, io_write_o => io_write,
-      pc_o => pc, ac_o => ac, ir_o => ir, fetch_o => fetch_o, halt_o => halt,
+      pc_o => pc, ac_o => ac, ir_o => ir, fetch_o => fetch, halt_o => halt,
       dbg_addr_i => dbg_addr_i, dbg_data_o => dbg_data_o
     );
 
@@ -78,7 +80,9 @@ begin
   ac_o       <= ac;
   ir_o       <= ir;
   halt_o     <= halt;
+  fetch_o    <= fetch;
   obs_o      <= halt & pc & ir & ac;
+  fetch_obs_o <= fetch;
   io_addr_o  <= io_addr;
   io_data_o  <= io_data;
   io_cycle_o <= io_cycle;

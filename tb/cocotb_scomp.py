@@ -1,0 +1,284 @@
+"""cocotb benches of rtl/scomp.vhd on tb/hdl/scomp_tb.vhd (pytest never imports this).
+
+``ScompTB`` is the lock-step harness shared with :mod:`tb.cocotb_diff`: the
+clock runs in VHDL; Python wakes once per instruction (on ``fetch_o`` rising,
+when the previous instruction has completed), reads ``obs_o`` (halt, pc, ir,
+ac in one read) and the simulation time, and compares with the ISS.
+
+Tests here, each driven by ``tests/test_rtl_scomp.py`` with a JSON case file
+named in ``$SCOMP_CASE`` (the program image, expectations from the spec):
+
+* ``run_case``: the program in lock-step with :class:`scomp.iss.Iss`; at
+  every instruction pc/ir/ac/halt and the clock count (measured in the RTL)
+  against the ISS, the opcode table and the case's expectations; resets on
+  halt as the case asks; at the end all memory (dbg port) against the ISS
+  and the expected words.
+* ``io_bus_timing``: samples the bus every clock: IO_CYCLE high exactly one
+  clock, the third of IN/OUT; IO_WRITE, IO_ADDR, the data; fetch_o.
+* ``memory_image``: only dumps memory and compares with the case's words
+  (the .mif reader).
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass
+
+import cocotb
+from cocotb.triggers import FallingEdge, RisingEdge, Timer
+from cocotb.utils import get_sim_steps, get_sim_time
+
+from scomp import isa
+from scomp.disasm import disassemble
+from scomp.iss import Iss
+from tb.diff_programs import TestDevice
+
+PERIOD_NS = int(os.environ.get("SCOMP_TB_PERIOD_NS", "10"))
+
+
+@dataclass(frozen=True)
+class Retired:
+    """The RTL's view when an instruction has completed."""
+
+    next_cycle: int   # the cycle at which the next FETCH starts = clocks since reset
+    halt: int
+    pc: int
+    ir: int
+    ac: int
+
+
+class ScompTB:
+    def __init__(self, dut) -> None:
+        self.dut = dut
+        self.period = get_sim_steps(PERIOD_NS, "ns")
+        self.t0 = 0                       # time of the first rising edge after reset (cycle 0's end)
+        # Never ReadOnly here: with GHDL 2.0, a ReadOnly phase followed by more
+        # triggers made the VHDL clock toggle twice per time step (double-rate
+        # edges). fetch_obs_o is fetch_o delayed to obs_o's delta instead.
+        self._fetch_rise = RisingEdge(dut.fetch_obs_o)
+        self._clk_rise = RisingEdge(dut.clk_o)
+        self._clk_fall = FallingEdge(dut.clk_o)
+        dut.dbg_addr_i.value = 0
+        dut.rstn_i.value = 0
+
+    async def reset(self, clocks: int = 1) -> None:
+        """From the next falling edge, hold rstn_i low for ``clocks`` rising
+        edges, release it at a falling edge; the next rising edge ends cycle 0
+        (the first FETCH)."""
+        await self._clk_fall
+        self.dut.rstn_i.value = 0
+        for _ in range(clocks):
+            await self._clk_rise
+        await self._clk_fall
+        self.dut.rstn_i.value = 1
+        self.t0 = int(get_sim_time()) + self.period // 2
+
+    async def hold_reset(self) -> None:
+        """Put the CPU in reset (and leave it there), e.g. to read memory."""
+        await self._clk_fall
+        self.dut.rstn_i.value = 0
+        await self._clk_rise
+        await self._clk_fall
+
+    def cycle_of_edge(self, t: int) -> int:
+        """k for the rising edge e_k at time ``t`` (e_0 ends cycle 0)."""
+        k, rem = divmod(t - self.t0, self.period)
+        assert rem == 0, f"an edge at {t} is off the clock grid (t0 {self.t0}, period {self.period})"
+        return k
+
+    async def retire(self) -> Retired:
+        """Wait for the current instruction to complete."""
+        await self._fetch_rise               # fetch_obs_o: the same delta as obs_o
+        k = self.cycle_of_edge(int(get_sim_time()))
+        obs = int(self.dut.obs_o.value)
+        return Retired(k + 1, obs >> 42, (obs >> 32) & 0x3FF, (obs >> 16) & 0xFFFF, obs & 0xFFFF)
+
+    async def read_memory(self) -> list[int]:
+        """All 1024 words through the combinational dbg port (hold the CPU in
+        reset first, or it keeps writing)."""
+        out = []
+        dut = self.dut
+        await self._clk_rise
+        for a in range(isa.MEM_WORDS):
+            dut.dbg_addr_i.value = a
+            await Timer(1, unit="ns")       # less than a clock period: combinational
+            out.append(int(dut.dbg_data_o.value))
+        return out
+
+
+def describe(pc: int, word: int) -> str:
+    return f"0x{pc:03X}: 0x{word:04X} {disassemble(word)}"
+
+
+def compare(iss: Iss, got: Retired, pc_before: int, word: int, where: str) -> None:
+    """Raise AssertionError naming the instruction when the RTL and the ISS differ."""
+    want = Retired(iss.cycles, int(iss.halted), iss.pc, iss.ir, iss.ac)
+    if got != want:
+        fields = [f"{name} rtl=0x{g:X} iss=0x{w:X}"
+                  for name, g, w in zip(("cycles", "halt", "pc", "ir", "ac"),
+                                        (got.next_cycle, got.halt, got.pc, got.ir, got.ac),
+                                        (want.next_cycle, want.halt, want.pc, want.ir, want.ac))
+                  if g != w]
+        raise AssertionError(f"RTL and ISS differ after {describe(pc_before, word)} ({where}): "
+                             + ", ".join(fields))
+
+
+def load_case() -> dict:
+    with open(os.environ["SCOMP_CASE"]) as fh:
+        return json.load(fh)
+
+
+# ------------------------------------------------------------------ run_case
+@cocotb.test()
+async def run_case(dut) -> None:
+    """A directed program in lock-step with the ISS, checked against the spec."""
+    case = load_case()
+    words: list[int] = case["words"]
+    expect: dict[str, list[dict[str, int]]] = case["expect"]     # address -> per-execution checks
+    final: dict[str, int] = case["final"]
+    resets_left = int(case.get("reset_on_halt", 0))
+    halt_repeats = int(case.get("halt_repeats", 2))
+    max_instr = int(case.get("max_instructions", 2000))
+
+    tb = ScompTB(dut)
+    dev = TestDevice()
+    iss = Iss(words, dev)
+    await tb.reset(clocks=2)
+    assert (int(dut.pc_o.value), int(dut.ac_o.value), int(dut.halt_o.value)) == (0, 0, 0)
+
+    executed: dict[int, int] = {}
+    clocks_seen: dict[int, set[int]] = {}
+    after_halt = 0
+    n = 0
+    while n < max_instr:
+        pc_before, word, start = iss.pc, iss.mem[iss.pc], iss.cycles
+        got = await tb.retire()
+        iss.step()
+        n += 1
+        where = f"instruction {n} of case {case['name']}"
+        compare(iss, got, pc_before, word, where)
+        clocks = got.next_cycle - start
+        code = isa.decode(word)[0]
+        assert clocks == isa.clocks_of(code), (
+            f"{describe(pc_before, word)} took {clocks} clocks in the RTL; the spec says {isa.clocks_of(code)}")
+        clocks_seen.setdefault(code, set()).add(clocks)
+        # the spec's expectations written in the program
+        k = executed.get(pc_before, 0)
+        executed[pc_before] = k + 1
+        checks = expect.get(str(pc_before))
+        if checks is not None:
+            assert k < len(checks), f"{describe(pc_before, word)} ran {k + 1} times; the case expects {len(checks)}"
+            for key, value in checks[k].items():
+                have = {"ac": iss.ac, "pc": iss.pc, "lo": iss.lo, "hi": iss.hi, "remai": iss.remai,
+                        "halt": int(iss.halted), "clocks": clocks, "depth": len(iss.stack)}[key]
+                assert have == value, (
+                    f"{describe(pc_before, word)} (run {k + 1}): {key} = 0x{have:X}, the spec says 0x{value:X}")
+        if iss.halted:
+            after_halt += 1
+            if after_halt > halt_repeats:      # halted and stays halted: reset or stop
+                if resets_left == 0:
+                    break
+                resets_left -= 1
+                after_halt = 0
+                for _ in range(int(case.get("reset_mid", 0))):   # into the next instruction
+                    await RisingEdge(dut.clk_o)
+                await tb.reset(clocks=1)
+                assert (int(dut.pc_o.value), int(dut.ac_o.value), int(dut.ir_o.value),
+                        int(dut.halt_o.value), int(dut.fetch_o.value)) == (0, 0, 0, 0, 1), \
+                    "registers not cleared by reset"
+                iss.reset()
+    else:
+        raise AssertionError(f"case {case['name']} did not halt within {max_instr} instructions")
+    for a, checks in expect.items():
+        assert executed.get(int(a), 0) == len(checks), (
+            f"{describe(int(a), words[int(a)])} ran {executed.get(int(a), 0)} times; "
+            f"the case expects {len(checks)}")
+
+    await tb.hold_reset()
+    mem = await tb.read_memory()
+    for a in range(isa.MEM_WORDS):
+        assert mem[a] == iss.mem[a], f"memory 0x{a:03X}: rtl 0x{mem[a]:04X}, iss 0x{iss.mem[a]:04X}"
+    for a, value in final.items():
+        assert mem[int(a)] == value, f"memory 0x{int(a):03X} = 0x{mem[int(a)]:04X}, the spec says 0x{value:04X}"
+    dut._log.info("case %s: %d instructions in lock-step; clocks %s", case["name"], n,
+                  {isa.BY_CODE[c].mnemonic if c in isa.BY_CODE else f"rsv{c:02X}": sorted(v)
+                   for c, v in sorted(clocks_seen.items())})
+    await Timer(1, unit="ns")
+
+
+# -------------------------------------------------------------- io_bus_timing
+@cocotb.test()
+async def io_bus_timing(dut) -> None:
+    """Every clock of a program with IN/OUT: the strobe, write, address and data
+    against each instruction's start cycle, and fetch_o in each FETCH clock."""
+    case = load_case()
+    words = case["words"]
+    n_cycles = int(case.get("cycles", 200))
+    tb = ScompTB(dut)
+    await tb.reset(clocks=2)
+
+    samples = []                                       # values during cycles 0 .. n-1, at mid-cycle
+    fall = FallingEdge(dut.clk_o)
+    samples.append(_sample(dut))                       # reset() returns mid-cycle 0
+    for _ in range(n_cycles - 1):
+        await fall
+        samples.append(_sample(dut))
+    await Timer(1, unit="ns")
+
+    dev = TestDevice(log=[])
+    iss = Iss(words, dev)
+    strobe_cycles: dict[int, tuple[str, int, int, int]] = {}
+    fetch_cycles = set()
+    while iss.cycles < n_cycles - 5:
+        fetch_cycles.add(iss.cycles)
+        start, word, ac = iss.cycles, iss.mem[iss.pc], iss.ac
+        code, field = isa.decode(word)
+        iss.step()
+        if code in (isa.BY_NAME["IN"].code, isa.BY_NAME["OUT"].code):
+            strobe_cycles[start + 2] = ("in" if code == isa.BY_NAME["IN"].code else "out", field & 0xFF, ac, start)
+    seen_io = 0
+    for c in range(iss.cycles):
+        io_cycle, io_write, io_addr, io_data, fetch = samples[c]
+        assert fetch == int(c in fetch_cycles), f"cycle {c}: fetch_o = {fetch}"
+        if c in strobe_cycles:
+            kind, port, ac, start = strobe_cycles[c]
+            seen_io += 1
+            assert io_cycle == "1", f"cycle {c}: IO_CYCLE low in the third clock of the {kind} at cycle {start}"
+            assert int(io_addr, 2) == port, f"cycle {c}: IO_ADDR 0x{int(io_addr, 2):02X}, want 0x{port:02X}"
+            if kind == "out":
+                assert io_write == "1", f"cycle {c}: IO_WRITE low during OUT"
+                assert int(io_data, 2) == ac, f"cycle {c}: OUT drives 0x{int(io_data, 2):04X}, AC is 0x{ac:04X}"
+            else:
+                assert io_write == "0", f"cycle {c}: IO_WRITE high during IN"
+                answered = 0xF0 <= port <= 0xF7 or port == 0xE0
+                if not answered:
+                    assert io_data == "L" * 16, f"cycle {c}: unanswered IN sees {io_data}, want the pull-down"
+        else:
+            assert io_cycle == "0", f"cycle {c}: IO_CYCLE high outside the third clock of an IN/OUT"
+        if c not in strobe_cycles and c - 1 not in strobe_cycles:
+            assert io_write == "0", f"cycle {c}: IO_WRITE high outside an OUT"
+        if c - 1 in strobe_cycles and strobe_cycles[c - 1][0] == "out":
+            pass                                       # OUT's fourth clock: data may still be driven
+        elif c not in strobe_cycles:
+            assert set(io_data) <= {"L", "Z"}, f"cycle {c}: the CPU drives the bus ({io_data}) outside OUT"
+    assert seen_io == len(strobe_cycles) and seen_io >= int(case.get("min_io", 1))
+    dut._log.info("io_bus_timing: %d cycles, %d IO strobes checked", iss.cycles, seen_io)
+
+
+def _sample(dut) -> tuple[str, str, str, str, int]:
+    return (str(dut.io_cycle_o.value), str(dut.io_write_o.value), str(dut.io_addr_o.value),
+            str(dut.io_data_o.value), int(dut.fetch_o.value))
+
+
+# -------------------------------------------------------------- memory_image
+@cocotb.test()
+async def memory_image(dut) -> None:
+    """The memory as loaded from MEM_INIT_FILE equals the case's words."""
+    case = load_case()
+    tb = ScompTB(dut)
+    await tb.hold_reset()
+    mem = await tb.read_memory()
+    bad = [a for a in range(isa.MEM_WORDS) if mem[a] != case["words"][a]]
+    assert not bad, "memory differs from the .mif at " + ", ".join(
+        f"0x{a:03X} (0x{mem[a]:04X}, want 0x{case['words'][a]:04X})" for a in bad[:8])
+    await Timer(1, unit="ns")
