@@ -383,15 +383,15 @@ class CosimSession:
         end_text = f"{why.get(sc.outcome, sc.outcome)} at {sc.t_end:.1f} s"
         summ = sc.summary()
         plot_path(path, segs_cm=self.course.segments_cm(),
-                  followed=self.course.walls[self.run.follow].points_cm, side=self.run.side,
+                  followed=self.course.walls[self.run.follow].points_cm,
                   xs=pts[:, 0], ys=pts[:, 1], errs=pts[:, 2], tolerance_cm=self.run.tolerance_cm,
                   sections=summ["sections"], cross_dirs=sc.cross_dir,
                   end_pose=(pose.x_mm / 10, pose.y_mm / 10, pose.theta),
                   body_cm=transform(out_cm, pose.x_mm / 10, pose.y_mm / 10, pose.theta),
                   start_body_cm=transform(out_cm, st.x_cm, st.y_cm, math.radians(st.heading_deg)),
                   title=(f"{self.course.name} / {self.run.name} ({self.run.side} wall): "
-                         f"{summ['outcome']}, completeness {summ['completeness_pct']:g} %, "
-                         f"accuracy {summ['accuracy_pct']:g} %, time {summ['time_s']:.1f} s\n"
+                         f"{summ['outcome']}, completeness {summ['completeness_pct']:.0f} %, "
+                         f"accuracy {summ['accuracy_pct']:.0f} %, time {summ['time_s']:.1f} s\n"
                          f"{self.firmware}, seed {self.seed}, sonar {self.preset.name}"),
                   end_text=end_text)
 

@@ -82,7 +82,7 @@ def write_board_log(path: Path, entries: Sequence[tuple[float, dict]], header: s
             f.write(f"t={t:9.3f} s  {format_view(view)}\n")
 
 
-def plot_path(path: Path, *, segs_cm: np.ndarray, followed: np.ndarray, side: str,
+def plot_path(path: Path, *, segs_cm: np.ndarray, followed: np.ndarray,
               xs: np.ndarray, ys: np.ndarray, errs: np.ndarray, tolerance_cm: float,
               sections: list[dict], cross_dirs: np.ndarray, end_pose: tuple[float, float, float],
               body_cm: np.ndarray, start_body_cm: np.ndarray, title: str, end_text: str) -> None:
@@ -93,7 +93,19 @@ def plot_path(path: Path, *, segs_cm: np.ndarray, followed: np.ndarray, side: st
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
 
-    fig, ax = plt.subplots(figsize=(8, 7), dpi=110)
+    # frame the run: the followed wall, the path and the start, 40 cm round them
+    pts = [np.asarray(followed, float), start_body_cm, body_cm]
+    if len(xs):
+        pts.append(np.column_stack([xs, ys]))
+    allp = np.vstack(pts)
+    (xa, ya), (xb, yb) = allp.min(axis=0) - 40.0, allp.max(axis=0) + 40.0
+    w, h = xb - xa, yb - ya
+    if w < h * 0.6:                                   # not too narrow for the title
+        xa, xb = (xa + xb) / 2 - h * 0.3, (xa + xb) / 2 + h * 0.3
+        w = xb - xa
+    fig_w = 8.0
+    fig_h = min(10.0, max(4.0, fig_w * h / w + 1.6))
+    fig, ax = plt.subplots(figsize=(fig_w, fig_h), dpi=110)
     for s in segs_cm:
         ax.plot([s[0], s[2]], [s[1], s[3]], color="0.15", lw=2.2, solid_capstyle="round")
     # sections of the followed wall, with the line that marks each one's end
@@ -120,16 +132,23 @@ def plot_path(path: Path, *, segs_cm: np.ndarray, followed: np.ndarray, side: st
             lc.set_array(np.abs(e[~grey]))
             lc.set_clim(0, 2 * tolerance_cm)
             ax.add_collection(lc)
-            cb = fig.colorbar(lc, ax=ax, shrink=0.7)
+            cb = fig.colorbar(lc, ax=ax, orientation="horizontal", fraction=0.04, pad=0.1, aspect=40)
             cb.set_label(f"|distance - target| (cm), band +-{tolerance_cm:g}")
     ax.fill(start_body_cm[:, 0], start_body_cm[:, 1], fc="tab:blue", alpha=0.25, ec="tab:blue")
     ax.fill(body_cm[:, 0], body_cm[:, 1], fc="tab:red", alpha=0.3, ec="tab:red")
     x, y, th = end_pose
-    ax.annotate(end_text, (x, y), xytext=(12, 12), textcoords="offset points", fontsize=9,
-                color="tab:red", arrowprops=dict(arrowstyle="->", color="tab:red"))
-    ax.set_aspect("equal")
-    ax.autoscale_view()
-    ax.margins(0.08)
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlim(xa, xb)
+    ax.set_ylim(ya, yb)
+    # put the label on the side of the end point that faces the middle of the plot
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    right = x > (x0 + x1) / 2
+    up = y > (y0 + y1) / 2
+    ax.annotate(end_text, (x, y), xytext=(-14 if right else 14, -14 if up else 14),
+                textcoords="offset points", fontsize=9, color="tab:red",
+                ha="right" if right else "left", va="top" if up else "bottom",
+                bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.8),
+                arrowprops=dict(arrowstyle="->", color="tab:red"))
     ax.set_xlabel("x (cm)")
     ax.set_ylabel("y (cm)")
     ax.set_title(title, fontsize=10)

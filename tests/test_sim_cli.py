@@ -84,3 +84,42 @@ def test_bad_firmware_source_is_a_user_error(tmp_path, capsys):
     assert rc == 2
     err = capsys.readouterr().err
     assert "bad.asm" in err and "Traceback" not in err
+
+
+COUNTER = """\
+        LOADI  0
+        STORE  N
+Loop:   LOAD   N
+        ADDI   1
+        STORE  N
+        OUT    &H83        ; LVELCMD: the board clamps it to 127
+        OUT    &H8B        ; RVELCMD
+        JUMP   Loop
+N:      DW     0
+"""
+
+
+def test_iss_engine_holds_scomp_in_reset_while_key0_is_down(tmp_path):
+    import csv
+
+    from scomp.asm import assemble
+    from tb.cosim_core import CosimSession
+    from tb.iss_engine import run_session_iss
+
+    course = tmp_path / "open.toml"
+    course.write_text('name = "open"\ntime_limit_s = 2\n[[walls]]\npoints_cm = [[0, -200], [900, -200]]\n'
+                      '[[runs]]\nname = "R"\nside = "right"\nfollow = 0\n'
+                      'start = { x_cm = 20, y_cm = -170, heading_deg = 0 }\n')
+    words = assemble(COUNTER).words
+    s = CosimSession(str(course), "R", firmware="counter", out_dir=tmp_path / "o", progress=False,
+                     key_schedule=[(0, 1.0, 0.1)])
+    r = run_session_iss(s, words)
+    assert r["outcome"] == "timeout" and r["resets"] == 1 and r["instructions"] > 50_000
+    assert r["cycles"] == 400 * 500                       # every clock of the 2 s, reset or not
+    rows = list(csv.DictReader((tmp_path / "o" / "trajectory.csv").open()))
+    cmd = {round(float(row["t_s"]), 2): int(row["lvelcmd"]) for row in rows}
+    assert cmd[0.5] == 127 and cmd[0.98] == 127
+    assert cmd[1.02] == 0 and cmd[1.08] == 0              # held in reset: the board's registers are 0
+    assert cmd[1.2] == 127                                # running again from address 0
+    keys = {round(float(row["t_s"]), 2): int(row["keys"]) for row in rows}
+    assert keys[1.02] == 0b1110 and keys[1.2] == 0b1111
