@@ -32,21 +32,21 @@ def ray_cast(origins: np.ndarray, dirs: np.ndarray, segs: np.ndarray,
     R = origins.shape[0]
     if segs.shape[0] == 0:
         return np.full(R, math.inf), np.zeros(R)
-    a = segs[None, :, 0:2]
-    e = segs[None, :, 2:4] - a                      # (1, S, 2)
-    d = dirs[:, None, :]                            # (R, 1, 2)
-    w = a - origins[:, None, :]                     # (R, S, 2)
-    denom = d[..., 0] * e[..., 1] - d[..., 1] * e[..., 0]          # cross(d, e)
-    ok = np.abs(denom) > EPS
-    safe = np.where(ok, denom, 1.0)
-    t = (w[..., 0] * e[..., 1] - w[..., 1] * e[..., 0]) / safe     # cross(w, e) / cross(d, e)
-    s = (w[..., 0] * d[..., 1] - w[..., 1] * d[..., 0]) / safe     # cross(w, d) / cross(d, e)
-    hit = ok & (t >= 0.0) & (t <= max_t) & (s >= 0.0) & (s <= 1.0)
+    ax, ay = segs[:, 0], segs[:, 1]
+    ex, ey = segs[:, 2] - ax, segs[:, 3] - ay
+    dx, dy = dirs[:, 0:1], dirs[:, 1:2]                         # (R, 1)
+    wx = ax[None, :] - origins[:, 0:1]                          # (R, S)
+    wy = ay[None, :] - origins[:, 1:2]
+    denom = dx * ey - dy * ex                                   # cross(d, e)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (wx * ey - wy * ex) / denom                         # cross(w, e) / cross(d, e)
+        s = (wx * dy - wy * dx) / denom                         # cross(w, d) / cross(d, e)
+    hit = (t >= 0.0) & (t <= max_t) & (s >= 0.0) & (s <= 1.0) & (np.abs(denom) > EPS)
     t = np.where(hit, t, math.inf)
-    j = np.argmin(t, axis=1)
+    j = t.argmin(axis=1)
     rows = np.arange(R)
     best = t[rows, j]
-    elen = np.hypot(e[0, j, 0], e[0, j, 1])
+    elen = np.hypot(ex[j], ey[j])
     cos_inc = np.abs(denom[rows, j]) / np.where(elen > 0, elen, 1.0)
     return best, np.where(np.isfinite(best), cos_inc, 0.0)
 

@@ -27,10 +27,9 @@ an identical session from it.
 from __future__ import annotations
 
 import math
-import os
 import sys
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
