@@ -60,9 +60,7 @@ entity de2_top is
 end entity de2_top;
 
 architecture rtl of de2_top is
-  -- KEY0 through a two-flip-flop synchroniser; starting at "00" it is also the power-on reset
-  signal reset_sync : std_logic_vector(1 downto 0) := "00";
-  signal rstn       : std_logic;
+  signal rstn     : std_logic;   -- KEY0 synchronised (board_regs), also the power-on reset
 
   signal io_addr  : std_logic_vector(7 downto 0);
   signal io_data  : std_logic_vector(15 downto 0);
@@ -82,13 +80,6 @@ architecture rtl of de2_top is
   signal read_valid                  : std_logic;
   signal read_data                   : std_logic_vector(15 downto 0);
 begin
-  reset_synchroniser : process (clk_i)
-  begin
-    if rising_edge(clk_i) then
-      reset_sync <= reset_sync(0) & to_x01(key_i(0));
-    end if;
-  end process reset_synchroniser;
-  rstn   <= reset_sync(1);
   rstn_o <= rstn;
 
   cpu : entity work.scomp
@@ -144,7 +135,7 @@ begin
   regs : entity work.board_regs
     port map (
       clk_i         => clk_i,
-      rstn_i        => rstn,
+      rstn_o        => rstn,
       io_write_i    => io_write,
       io_data_i     => io_data,
       cs_switches_i => cs_switches,
@@ -152,7 +143,7 @@ begin
       cs_xio_i      => cs_xio,
       cs_gled_i     => cs_gled,
       sw_i          => sw_i(15 downto 0),
-      key_i         => key_i(3 downto 1),
+      key_i         => key_i,
       ledr_o        => ledr_o(15 downto 0),
       ledg_o        => ledg_o(7 downto 0),
       rdata_o       => regs_rdata,

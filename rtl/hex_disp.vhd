@@ -1,22 +1,24 @@
--- One 7-segment digit of the DE2 (HEX_DISP): a 4-bit value latched on the clock
--- edge that ends its chip-select clock, shown as 0-9A-F, segments active low.
+-- HEX_DISP: 7-segment digit(s) of the DE2. Each digit's 4-bit value is latched on the
+-- clock edge that ends its chip-select clock and shown as 0-9A-F, segments active low.
+-- DIGITS > 1 latches several digits with one chip select (one register, for speed).
 library ieee;
 use ieee.std_logic_1164.all;
 use ieee.numeric_std.all;
 
 entity hex_disp is
+  generic (
+    DIGITS : positive := 1
+  );
   port (
     clk_i   : in  std_logic;
-    rstn_i  : in  std_logic;                     -- synchronous, active low: value 0 (shows "0")
-    cs_i    : in  std_logic;                     -- chip select (one clock, qualified by IO_CYCLE and OUT)
-    value_i : in  std_logic_vector(3 downto 0);  -- the nibble on the bus
-    seg_o   : out std_logic_vector(6 downto 0)   -- bit 6 = g .. bit 0 = a, '0' = segment lit
+    rstn_i  : in  std_logic;                                -- synchronous, active low: value 0 (shows "0")
+    cs_i    : in  std_logic;                                -- chip select (one clock, qualified by IO_CYCLE and OUT)
+    value_i : in  std_logic_vector(4 * DIGITS - 1 downto 0);  -- digit i shows bits 4i+3..4i
+    seg_o   : out std_logic_vector(7 * DIGITS - 1 downto 0)   -- digit i on bits 7i+6..7i: g..a, '0' = lit
   );
 end entity hex_disp;
 
 architecture rtl of hex_disp is
-  signal value : natural range 0 to 15 := 0;
-
   type seg_table_t is array (0 to 15) of std_logic_vector(6 downto 0);
   -- gfedcba, active low
   constant SEGMENTS_c : seg_table_t := (
@@ -24,17 +26,28 @@ architecture rtl of hex_disp is
     "0011001", "0010010", "0000010", "1111000",   -- 4 5 6 7
     "0000000", "0010000", "0001000", "0000011",   -- 8 9 A b
     "1000110", "0100001", "0000110", "0001110");  -- C d E F
+
+  function segments(v : std_logic_vector(4 * DIGITS - 1 downto 0)) return std_logic_vector is
+    variable seg_v : std_logic_vector(7 * DIGITS - 1 downto 0);
+  begin
+    for i in 0 to DIGITS - 1 loop
+      seg_v(7 * i + 6 downto 7 * i) := SEGMENTS_c(to_integer(unsigned(v(4 * i + 3 downto 4 * i))));
+    end loop;
+    return seg_v;
+  end function segments;
+
+  signal value : std_logic_vector(4 * DIGITS - 1 downto 0) := (others => '0');
 begin
   latch_value : process (clk_i)
   begin
     if rising_edge(clk_i) then
       if rstn_i = '0' then
-        value <= 0;
+        value <= (others => '0');
       elsif cs_i = '1' then
-        value <= to_integer(unsigned(to_01(value_i)));
+        value <= to_01(value_i);
       end if;
     end if;
   end process latch_value;
 
-  seg_o <= SEGMENTS_c(value);
+  seg_o <= segments(value);
 end architecture rtl;

@@ -17,13 +17,14 @@ entity hex_disp4 is
 end entity hex_disp4;
 
 architecture rtl of hex_disp4 is
+  signal segments : std_logic_vector(27 downto 0);
 begin
-  digit0 : entity work.hex_disp
-    port map (clk_i => clk_i, rstn_i => rstn_i, cs_i => cs_i, value_i => data_i(3 downto 0), seg_o => hex0_o);
-  digit1 : entity work.hex_disp
-    port map (clk_i => clk_i, rstn_i => rstn_i, cs_i => cs_i, value_i => data_i(7 downto 4), seg_o => hex1_o);
-  digit2 : entity work.hex_disp
-    port map (clk_i => clk_i, rstn_i => rstn_i, cs_i => cs_i, value_i => data_i(11 downto 8), seg_o => hex2_o);
-  digit3 : entity work.hex_disp
-    port map (clk_i => clk_i, rstn_i => rstn_i, cs_i => cs_i, value_i => data_i(15 downto 12), seg_o => hex3_o);
+  digits : entity work.hex_disp
+    generic map (DIGITS => 4)
+    port map (clk_i => clk_i, rstn_i => rstn_i, cs_i => cs_i, value_i => data_i, seg_o => segments);
+
+  hex0_o <= segments(6 downto 0);
+  hex1_o <= segments(13 downto 7);
+  hex2_o <= segments(20 downto 14);
+  hex3_o <= segments(27 downto 21);
 end architecture rtl;

@@ -8,25 +8,25 @@ entity io_decoder is
   port (
     io_addr_i      : in  std_logic_vector(7 downto 0);  -- IR[7:0]
     io_cycle_i     : in  std_logic;                     -- the IO strobe
-    cs_switches_o  : out std_logic;                     -- 0x00
-    cs_leds_o      : out std_logic;                     -- 0x01
-    cs_timer_o     : out std_logic;                     -- 0x02
-    cs_xio_o       : out std_logic;                     -- 0x03
-    cs_sevenseg_o  : out std_logic;                     -- 0x04
-    cs_sevenseg2_o : out std_logic;                     -- 0x05
-    cs_lcd_o       : out std_logic;                     -- 0x06 (hex mode)
-    cs_gled_o      : out std_logic;                     -- 0x07
-    cs_lcda_o      : out std_logic;                     -- 0x08 (ASCII_EN mode)
-    cs_lposlow_o   : out std_logic;                     -- 0x80
-    cs_lposhigh_o  : out std_logic;                     -- 0x81
-    cs_lvel_o      : out std_logic;                     -- 0x82
-    cs_lvelcmd_o   : out std_logic;                     -- 0x83
-    cs_rposlow_o   : out std_logic;                     -- 0x88
-    cs_rposhigh_o  : out std_logic;                     -- 0x89
-    cs_rvel_o      : out std_logic;                     -- 0x8A
-    cs_rvelcmd_o   : out std_logic;                     -- 0x8B
-    cs_dist_o      : out std_logic_vector(7 downto 0);  -- bit i: DISTi at 0xA8 + i
-    cs_sonaren_o   : out std_logic                      -- 0xB2
+    cs_switches_o  : out std_logic := '0';  -- 0x00
+    cs_leds_o      : out std_logic := '0';  -- 0x01
+    cs_timer_o     : out std_logic := '0';  -- 0x02
+    cs_xio_o       : out std_logic := '0';  -- 0x03
+    cs_sevenseg_o  : out std_logic := '0';  -- 0x04
+    cs_sevenseg2_o : out std_logic := '0';  -- 0x05
+    cs_lcd_o       : out std_logic := '0';  -- 0x06 (hex mode)
+    cs_gled_o      : out std_logic := '0';  -- 0x07
+    cs_lcda_o      : out std_logic := '0';  -- 0x08 (ASCII_EN mode)
+    cs_lposlow_o   : out std_logic := '0';  -- 0x80
+    cs_lposhigh_o  : out std_logic := '0';  -- 0x81
+    cs_lvel_o      : out std_logic := '0';  -- 0x82
+    cs_lvelcmd_o   : out std_logic := '0';  -- 0x83
+    cs_rposlow_o   : out std_logic := '0';  -- 0x88
+    cs_rposhigh_o  : out std_logic := '0';  -- 0x89
+    cs_rvel_o      : out std_logic := '0';  -- 0x8A
+    cs_rvelcmd_o   : out std_logic := '0';  -- 0x8B
+    cs_dist_o      : out std_logic_vector(7 downto 0) := (others => '0');  -- bit i: DISTi at 0xA8 + i
+    cs_sonaren_o   : out std_logic := '0'   -- 0xB2
   );
 end entity io_decoder;
 
@@ -51,39 +51,48 @@ architecture rtl of io_decoder is
   constant DIST0_c     : natural := 16#A8#;
   constant SONAREN_c   : natural := 16#B2#;
 
-  signal addr : natural range 0 to 255;
-
-  -- '1' when the strobe is up and the address is `a`
-  function sel(strobe : std_logic; addr_v : natural; a : natural) return std_logic is
-  begin
-    if strobe = '1' and addr_v = a then
-      return '1';
-    end if;
-    return '0';
-  end function sel;
+  constant NONE_c : natural := 256;   -- no select is on
 begin
-  addr <= to_integer(unsigned(io_addr_i)) when is_x(io_addr_i) = false else 255;
+  -- One process for every select. It runs only when the address or the strobe changes
+  -- and assigns only the select that goes off and the one that goes on.
+  decode : process (io_addr_i, io_cycle_i)
+    variable on_v  : natural range 0 to NONE_c := NONE_c;   -- the address whose select is on
+    variable new_v : natural range 0 to NONE_c;
 
-  cs_switches_o  <= sel(io_cycle_i, addr, SWITCHES_c);
-  cs_leds_o      <= sel(io_cycle_i, addr, LEDS_c);
-  cs_timer_o     <= sel(io_cycle_i, addr, TIMER_c);
-  cs_xio_o       <= sel(io_cycle_i, addr, XIO_c);
-  cs_sevenseg_o  <= sel(io_cycle_i, addr, SEVENSEG_c);
-  cs_sevenseg2_o <= sel(io_cycle_i, addr, SEVENSEG2_c);
-  cs_lcd_o       <= sel(io_cycle_i, addr, LCD_c);
-  cs_gled_o      <= sel(io_cycle_i, addr, GLED_c);
-  cs_lcda_o      <= sel(io_cycle_i, addr, LCDA_c);
-  cs_lposlow_o   <= sel(io_cycle_i, addr, LPOSLOW_c);
-  cs_lposhigh_o  <= sel(io_cycle_i, addr, LPOSHIGH_c);
-  cs_lvel_o      <= sel(io_cycle_i, addr, LVEL_c);
-  cs_lvelcmd_o   <= sel(io_cycle_i, addr, LVELCMD_c);
-  cs_rposlow_o   <= sel(io_cycle_i, addr, RPOSLOW_c);
-  cs_rposhigh_o  <= sel(io_cycle_i, addr, RPOSHIGH_c);
-  cs_rvel_o      <= sel(io_cycle_i, addr, RVEL_c);
-  cs_rvelcmd_o   <= sel(io_cycle_i, addr, RVELCMD_c);
-  cs_sonaren_o   <= sel(io_cycle_i, addr, SONAREN_c);
-
-  dist_selects : for i in 0 to 7 generate
-    cs_dist_o(i) <= sel(io_cycle_i, addr, DIST0_c + i);
-  end generate dist_selects;
+    procedure drive(addr : natural; level : std_logic) is
+    begin
+      case addr is
+        when SWITCHES_c  => cs_switches_o  <= level;
+        when LEDS_c      => cs_leds_o      <= level;
+        when TIMER_c     => cs_timer_o     <= level;
+        when XIO_c       => cs_xio_o       <= level;
+        when SEVENSEG_c  => cs_sevenseg_o  <= level;
+        when SEVENSEG2_c => cs_sevenseg2_o <= level;
+        when LCD_c       => cs_lcd_o       <= level;
+        when GLED_c      => cs_gled_o      <= level;
+        when LCDA_c      => cs_lcda_o      <= level;
+        when LPOSLOW_c   => cs_lposlow_o   <= level;
+        when LPOSHIGH_c  => cs_lposhigh_o  <= level;
+        when LVEL_c      => cs_lvel_o      <= level;
+        when LVELCMD_c   => cs_lvelcmd_o   <= level;
+        when RPOSLOW_c   => cs_rposlow_o   <= level;
+        when RPOSHIGH_c  => cs_rposhigh_o  <= level;
+        when RVEL_c      => cs_rvel_o      <= level;
+        when RVELCMD_c   => cs_rvelcmd_o   <= level;
+        when SONAREN_c   => cs_sonaren_o   <= level;
+        when DIST0_c to DIST0_c + 7 => cs_dist_o(addr - DIST0_c) <= level;
+        when others      => null;            -- unmapped: no select
+      end case;
+    end procedure drive;
+  begin
+    new_v := NONE_c;
+    if io_cycle_i = '1' and not is_x(io_addr_i) then
+      new_v := to_integer(unsigned(io_addr_i));
+    end if;
+    if new_v /= on_v then
+      drive(on_v, '0');
+      drive(new_v, '1');
+      on_v := new_v;
+    end if;
+  end process decode;
 end architecture rtl;

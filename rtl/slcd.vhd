@@ -18,12 +18,12 @@ entity slcd is
     io_data_i  : in  std_logic_vector(15 downto 0);  -- the bus (OUT data)
     cs_lcd_i   : in  std_logic;                      -- LCD (0x06): hex mode
     cs_lcda_i  : in  std_logic;                      -- LCDA (0x08): ASCII_EN mode
-    lcd_on_o   : out std_logic;                      -- module power, '0' during reset
-    lcd_rs_o   : out std_logic;                      -- 0 = command, 1 = data
+    lcd_on_o   : out std_logic := '0';                      -- module power, '0' during reset
+    lcd_rs_o   : out std_logic := '0';                      -- 0 = command, 1 = data
     lcd_rw_o   : out std_logic;                      -- tied low (write only)
-    lcd_en_o   : out std_logic;                      -- E: the module latches on its falling edge
-    lcd_data_o : out std_logic_vector(7 downto 0);
-    frame_o    : out std_logic                       -- one clock after each full rewrite of both lines
+    lcd_en_o   : out std_logic := '0';                      -- E: the module latches on its falling edge
+    lcd_data_o : out std_logic_vector(7 downto 0) := (others => '0');
+    frame_o    : out std_logic := '0'                      -- one clock after each full rewrite of both lines
   );
 end entity slcd;
 
@@ -75,18 +75,8 @@ architecture rtl of slcd is
 
   type phase_t is (POWER_WAIT, SETUP, PULSE, HOLD, EXTRA_WAIT);
 
-  signal tick_count  : natural range 0 to TICK_CLOCKS_c - 1 := 0;
-  signal tick        : boolean := false;
-  signal phase       : phase_t := POWER_WAIT;
-  signal step        : natural range 0 to LAST_STEP_c := 0;
-  signal wait_count  : natural range 0 to 1_000_000 := 0;
-  signal word        : std_logic_vector(15 downto 0) := (others => '0');
-  signal ascii_mode  : boolean := false;
-  signal powered     : std_logic := '0';
-  signal rs          : std_logic := '0';
-  signal en          : std_logic := '0';
-  signal data        : std_logic_vector(7 downto 0) := (others => '0');
-  signal frame       : std_logic := '0';
+  signal word       : std_logic_vector(15 downto 0) := (others => '0');
+  signal ascii_mode : boolean := false;
 
   subtype char_t is std_logic_vector(7 downto 0);
 
@@ -160,84 +150,89 @@ architecture rtl of slcd is
 begin
   assert CLK_HZ <= 1_000_000_000 report "slcd: CLK_HZ above 1 GHz" severity failure;
 
-  clock_enable_10khz : process (clk_i)
-  begin
-    if rising_edge(clk_i) then
-      if rstn_i = '0' or tick_count = TICK_CLOCKS_c - 1 then
-        tick_count <= 0;
-      else
-        tick_count <= tick_count + 1;
-      end if;
-    end if;
-  end process clock_enable_10khz;
-  tick <= tick_count = TICK_CLOCKS_c - 1;
-
-  word_register : process (clk_i)
-  begin
-    if rising_edge(clk_i) then
-      if rstn_i = '0' then
-        word       <= (others => '0');
-        ascii_mode <= false;
-      elsif io_write_i = '1' and (cs_lcd_i = '1' or cs_lcda_i = '1') then
-        word       <= to_01(io_data_i);
-        ascii_mode <= cs_lcda_i = '1';
-      end if;
-    end if;
-  end process word_register;
-
+  -- The word register, the 10 kHz clock enable and the sequencer in one process; the
+  -- counters are variables (they change every clock; signals would cost an event each).
   lcd_sequencer : process (clk_i)
-    variable rs_v    : std_logic;
-    variable data_v  : char_t;
-    variable extra_v : natural;
+    variable tick_count_v : natural range 0 to TICK_CLOCKS_c - 1 := 0;
+    variable phase_v      : phase_t := POWER_WAIT;
+    variable step_v       : natural range 0 to LAST_STEP_c := 0;
+    variable wait_v       : natural range 0 to 1_000_000 := POWER_ON_TICKS_c;
+    variable in_reset_v   : boolean := true;    -- the initial values are the reset values
+    variable frame_v      : boolean := false;
+    variable rs_v         : std_logic;
+    variable data_v       : char_t;
+    variable extra_v      : natural;
   begin
     if rising_edge(clk_i) then
-      frame <= '0';
       if rstn_i = '0' then
-        powered    <= '0';
-        phase      <= POWER_WAIT;
-        step       <= 0;
-        wait_count <= POWER_ON_TICKS_c;
-        rs         <= '0';
-        en         <= '0';
-        data       <= (others => '0');
+        if not in_reset_v then              -- the reset work, once per reset
+          in_reset_v   := true;
+          word         <= (others => '0');
+          ascii_mode   <= false;
+          lcd_on_o     <= '0';
+          lcd_rs_o     <= '0';
+          lcd_en_o     <= '0';
+          lcd_data_o   <= (others => '0');
+          frame_o      <= '0';
+          frame_v      := false;
+        end if;
+        tick_count_v := 0;
+        phase_v      := POWER_WAIT;
+        step_v       := 0;
+        wait_v       := POWER_ON_TICKS_c;
       else
-        powered <= '1';
-        if tick then
-          case phase is
+        if in_reset_v then
+          in_reset_v := false;
+          lcd_on_o   <= '1';
+        end if;
+        if io_write_i = '1' and (cs_lcd_i = '1' or cs_lcda_i = '1') then
+          word       <= to_01(io_data_i);
+          ascii_mode <= cs_lcda_i = '1';
+        end if;
+        if frame_v then
+          frame_v := false;
+          frame_o <= '0';
+        end if;
+        if tick_count_v /= TICK_CLOCKS_c - 1 then
+          tick_count_v := tick_count_v + 1;
+        else
+          tick_count_v := 0;
+          case phase_v is
             when POWER_WAIT =>
-              if wait_count <= 1 then
-                phase <= SETUP;
+              if wait_v <= 1 then
+                phase_v := SETUP;
               else
-                wait_count <= wait_count - 1;
+                wait_v := wait_v - 1;
               end if;
             when SETUP =>                     -- RS and D settle while E is low
-              step_write(step, word, ascii_mode, rs_v, data_v, extra_v);
-              rs         <= rs_v;
-              data       <= data_v;
-              wait_count <= extra_v;
-              phase      <= PULSE;
+              step_write(step_v, word, ascii_mode, rs_v, data_v, extra_v);
+              lcd_rs_o   <= rs_v;
+              lcd_data_o <= data_v;
+              wait_v     := extra_v;
+              phase_v    := PULSE;
             when PULSE =>
-              en    <= '1';
-              phase <= HOLD;
+              lcd_en_o <= '1';
+              phase_v  := HOLD;
             when HOLD =>                      -- E falls: the module latches; RS and D held
-              en <= '0';
-              if wait_count = 0 then
-                phase <= SETUP;
+              lcd_en_o <= '0';
+              if wait_v = 0 then
+                phase_v := SETUP;
               else
-                phase <= EXTRA_WAIT;
+                phase_v := EXTRA_WAIT;
               end if;
-              if step = LAST_STEP_c then
-                step  <= INIT_STEPS_c;
-                frame <= '1';
+              if step_v = LAST_STEP_c then
+                step_v  := INIT_STEPS_c;
+                frame_v := true;
+                frame_o <= '1';
               else
-                step <= step + 1;
+                step_v := step_v + 1;
               end if;
             when EXTRA_WAIT =>
-              if wait_count <= 1 then
-                phase <= SETUP;
+              if wait_v <= 1 then
+                phase_v := SETUP;
               end if;
-              if wait_count > 0 then
-                wait_count <= wait_count - 1;
+              if wait_v > 0 then
+                wait_v := wait_v - 1;
               end if;
           end case;
         end if;
@@ -245,10 +240,5 @@ begin
     end if;
   end process lcd_sequencer;
 
-  lcd_on_o   <= powered;
-  lcd_rs_o   <= rs;
-  lcd_rw_o   <= '0';
-  lcd_en_o   <= en;
-  lcd_data_o <= data;
-  frame_o    <= frame;
+  lcd_rw_o <= '0';
 end architecture rtl;

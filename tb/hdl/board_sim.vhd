@@ -62,12 +62,13 @@ entity board_sim is
     lcd_writes_o     : out std_logic_vector(31 downto 0);   -- LCD bus writes since power-on
     lcd_violations_o : out std_logic_vector(15 downto 0);   -- LCD timing violations (not with LCD_FAST_SIM)
     -- run control and counters (cycles from the first FETCH after reset, frozen once halt_o is set)
-    cycles_o         : out std_logic_vector(31 downto 0);
+    cycles_o         : out std_logic_vector(31 downto 0);   -- valid when done_o, or after toggling sample_i
     instructions_o   : out std_logic_vector(31 downto 0);
+    sample_i         : in  std_logic := '0';                -- toggle: refresh cycles_o/instructions_o within a clock
     stop_en_i        : in  std_logic := '0';                -- '1': stop the clock at ...
     stop_cycles_i    : in  std_logic_vector(31 downto 0) := (others => '0');  -- ... the first FETCH at or past this cycle
     stopped_o        : out std_logic;                       -- the clock is stopped there
-    done_o           : out std_logic                        -- halt_o or stopped_o
+    done_o           : out std_logic                        -- stopped_o, or halt_o half a clock later (counters published)
   );
 end entity board_sim;
 
@@ -77,11 +78,9 @@ architecture sim of board_sim is
   constant LOW_c    : time := PERIOD_c - HIGH_c;
 
   signal clk         : std_logic := '0';
-  signal rstn, fetch, halt, stopped : std_logic;
-  signal lcd_on, lcd_rs, lcd_rw, lcd_en, lcd_frame : std_logic;
-  signal lcd_data    : std_logic_vector(7 downto 0);
-  signal cycles_lo, cycles_hi : natural range 0 to 65535 := 0;
-  signal instr_lo, instr_hi   : natural range 0 to 65535 := 0;
+  signal stopped     : std_logic;
+  signal done        : std_logic;
+  signal lcd_frame   : std_logic;
   signal frames      : natural range 0 to 65535 := 0;
 begin
   board : entity work.de2_top
@@ -90,104 +89,121 @@ begin
       clk_i => clk, key_i => key_i, sw_i => sw_i, ledr_o => ledr_o, ledg_o => ledg_o,
       hex0_o => hex0_o, hex1_o => hex1_o, hex2_o => hex2_o, hex3_o => hex3_o,
       hex4_o => hex4_o, hex5_o => hex5_o, hex6_o => hex6_o, hex7_o => hex7_o,
-      lcd_on_o => lcd_on, lcd_rs_o => lcd_rs, lcd_rw_o => lcd_rw, lcd_en_o => lcd_en,
-      lcd_data_o => lcd_data,
+      lcd_on_o => lcd_on_o, lcd_rs_o => lcd_rs_o, lcd_rw_o => lcd_rw_o, lcd_en_o => lcd_en_o,
+      lcd_data_o => lcd_data_o,
       dist0_i => dist0_i, dist1_i => dist1_i, dist2_i => dist2_i, dist3_i => dist3_i,
       dist4_i => dist4_i, dist5_i => dist5_i, dist6_i => dist6_i, dist7_i => dist7_i,
       lpos_i => lpos_i, rpos_i => rpos_i, lvel_i => lvel_i, rvel_i => rvel_i,
       lvelcmd_o => lvelcmd_o, rvelcmd_o => rvelcmd_o, sonaren_o => sonaren_o,
-      rstn_o => rstn, pc_o => pc_o, ac_o => ac_o, ir_o => ir_o, fetch_o => fetch, halt_o => halt,
+      rstn_o => rstn_o, pc_o => pc_o, ac_o => ac_o, ir_o => ir_o, fetch_o => fetch_o, halt_o => halt_o,
       dbg_addr_i => dbg_addr_i, dbg_data_o => dbg_data_o, lcd_frame_o => lcd_frame
     );
 
   lcd_module : entity work.hd44780_model
     generic map (CHECK_TIMING => not LCD_FAST_SIM)
     port map (
-      lcd_on_i => lcd_on, lcd_rs_i => lcd_rs, lcd_rw_i => lcd_rw, lcd_en_i => lcd_en,
-      lcd_data_i => lcd_data, line1_o => lcd_line1_o, line2_o => lcd_line2_o,
+      lcd_on_i => lcd_on_o, lcd_rs_i => lcd_rs_o, lcd_rw_i => lcd_rw_o, lcd_en_i => lcd_en_o,
+      lcd_data_i => lcd_data_o, line1_o => lcd_line1_o, line2_o => lcd_line2_o,
       writes_o => lcd_writes_o, violations_o => lcd_violations_o
     );
 
-  lcd_on_o   <= lcd_on;
-  lcd_rs_o   <= lcd_rs;
-  lcd_rw_o   <= lcd_rw;
-  lcd_en_o   <= lcd_en;
-  lcd_data_o <= lcd_data;
-  rstn_o     <= rstn;
-  fetch_o    <= fetch;
-  halt_o     <= halt;
+  -- (outputs of de2_top go straight to the ports and are read back from there:
+  -- an intermediate signal assignment would cost a process wake on each change)
 
-  -- The clock. Before each rising edge it checks the stop request: with stop_en_i
-  -- it holds the clock low at the first FETCH whose cycle number reaches stop_cycles_i.
-  clock_gen : process
-    variable limit_hi_v, limit_lo_v : natural range 0 to 65535;
-    variable stop_v : boolean;
+  -- The clock, and the run counters as variables of the same process (no extra process
+  -- or signal event per clock). Before each rising edge it counts the clock that ends
+  -- there: cycles from the first FETCH after reset until halt_o is set, and FETCH clocks
+  -- as instructions. With stop_en_i it holds the clock low at the first FETCH whose
+  -- cycle number reaches stop_cycles_i. The counter ports are refreshed when the run is
+  -- done and whenever sample_i toggles (at the next falling edge). done_o rises when the
+  -- clock stops, or at the falling edge after halt_o rose (PC still the JUMP's target).
+  clock_and_counters : process
+    -- 32-bit counts as two integer halves (integer arithmetic is fast; unsigned is not)
+    variable cyc_lo_v, cyc_hi_v, ins_lo_v, ins_hi_v : natural range 0 to 65535 := 0;
+    variable lim_lo_v, lim_hi_v : natural range 0 to 65535;
+    variable running_v : boolean := false;
+    variable stop_v    : boolean;
+    variable halted_v  : boolean := false;
+    variable sample_v  : std_logic := '0';
+
+    procedure publish is
+    begin
+      cycles_o       <= std_logic_vector(to_unsigned(cyc_hi_v, 16)) & std_logic_vector(to_unsigned(cyc_lo_v, 16));
+      instructions_o <= std_logic_vector(to_unsigned(ins_hi_v, 16)) & std_logic_vector(to_unsigned(ins_lo_v, 16));
+    end procedure publish;
   begin
     stopped <= '0';
+    done    <= '0';
+    publish;
     loop
       wait for LOW_c;
       stop_v := false;
-      if stop_en_i = '1' and fetch = '1' and rstn = '1' and halt = '0' then
-        limit_hi_v := to_integer(unsigned(to_01(stop_cycles_i(31 downto 16))));
-        limit_lo_v := to_integer(unsigned(to_01(stop_cycles_i(15 downto 0))));
-        stop_v := cycles_hi > limit_hi_v or (cycles_hi = limit_hi_v and cycles_lo >= limit_lo_v);
+      if stop_en_i = '1' and fetch_o = '1' and rstn_o = '1' and halt_o = '0' then
+        lim_hi_v := to_integer(unsigned(to_01(stop_cycles_i(31 downto 16))));
+        lim_lo_v := to_integer(unsigned(to_01(stop_cycles_i(15 downto 0))));
+        stop_v   := cyc_hi_v > lim_hi_v or (cyc_hi_v = lim_hi_v and cyc_lo_v >= lim_lo_v);
       end if;
       if stop_v then
-        stopped <= '1';
+        if stopped = '0' then
+          stopped <= '1';
+          done    <= '1';
+          publish;
+        end if;
       else
-        stopped <= '0';
-        clk     <= '1';
-      end if;
-      wait for HIGH_c;
-      clk <= '0';
-    end loop;
-  end process clock_gen;
-  stopped_o <= stopped;
-  done_o    <= halt or stopped;
-
-  -- clocks and instructions from the first FETCH after reset until halt_o is set
-  run_counters : process (clk)
-    variable running_v : boolean := false;
-  begin
-    if rising_edge(clk) then
-      if rstn /= '1' then
-        running_v := false;
-        if cycles_lo /= 0 or cycles_hi /= 0 then
-          cycles_lo <= 0;
-          cycles_hi <= 0;
+        if stopped = '1' then
+          stopped <= '0';
+          done    <= halt_o;
         end if;
-        if instr_lo /= 0 or instr_hi /= 0 then
-          instr_lo <= 0;
-          instr_hi <= 0;
-        end if;
-      elsif halt = '0' and (running_v or fetch = '1') then
-        running_v := true;
-        if cycles_lo = 65535 then
-          cycles_lo <= 0;
-          cycles_hi <= (cycles_hi + 1) mod 65536;
-        else
-          cycles_lo <= cycles_lo + 1;
-        end if;
-        if fetch = '1' then
-          if instr_lo = 65535 then
-            instr_lo <= 0;
-            instr_hi <= (instr_hi + 1) mod 65536;
+        clk <= '1';
+        -- the clock that ends at this edge
+        if rstn_o /= '1' then
+          if running_v then
+            running_v := false;
+            cyc_lo_v := 0;
+            cyc_hi_v := 0;
+            ins_lo_v := 0;
+            ins_hi_v := 0;
+            publish;
+          end if;
+        elsif halt_o = '0' and (running_v or fetch_o = '1') then
+          running_v := true;
+          if cyc_lo_v = 65535 then
+            cyc_lo_v := 0;
+            cyc_hi_v := (cyc_hi_v + 1) mod 65536;
           else
-            instr_lo <= instr_lo + 1;
+            cyc_lo_v := cyc_lo_v + 1;
+          end if;
+          if fetch_o = '1' then
+            if ins_lo_v = 65535 then
+              ins_lo_v := 0;
+              ins_hi_v := (ins_hi_v + 1) mod 65536;
+            else
+              ins_lo_v := ins_lo_v + 1;
+            end if;
           end if;
         end if;
       end if;
-    end if;
-  end process run_counters;
-  cycles_o       <= std_logic_vector(to_unsigned(cycles_hi, 16)) & std_logic_vector(to_unsigned(cycles_lo, 16));
-  instructions_o <= std_logic_vector(to_unsigned(instr_hi, 16)) & std_logic_vector(to_unsigned(instr_lo, 16));
-
-  lcd_frame_counter : process (clk)
-  begin
-    if rising_edge(clk) then
-      if lcd_frame = '1' then
-        frames <= (frames + 1) mod 65536;
+      wait for HIGH_c;
+      clk <= '0';
+      if (halt_o = '1') /= halted_v or sample_i /= sample_v then
+        halted_v := halt_o = '1';
+        sample_v := sample_i;
+        publish;
+        if halted_v then
+          done <= '1';              -- the counters are published: the run is done
+        elsif stopped = '0' then
+          done <= '0';
+        end if;
       end if;
+    end loop;
+  end process clock_and_counters;
+  stopped_o <= stopped;
+  done_o    <= done;
+
+  lcd_frame_counter : process (lcd_frame)   -- simulation only: wakes per LCD frame, not per clock
+  begin
+    if rising_edge(lcd_frame) then
+      frames <= (frames + 1) mod 65536;
     end if;
   end process lcd_frame_counter;
   lcd_frames_o <= std_logic_vector(to_unsigned(frames, 16));

@@ -17,8 +17,8 @@ entity hd44780_model is
     lcd_data_i   : in  std_logic_vector(7 downto 0);
     line1_o      : out std_logic_vector(127 downto 0);  -- visible row 1, char 0 in bits 127..120
     line2_o      : out std_logic_vector(127 downto 0);  -- visible row 2
-    writes_o     : out std_logic_vector(31 downto 0);   -- bus writes latched since power-on
-    violations_o : out std_logic_vector(15 downto 0)    -- timing violations seen (CHECK_TIMING)
+    writes_o     : out std_logic_vector(31 downto 0) := (others => '0');  -- bus writes since power-on
+    violations_o : out std_logic_vector(15 downto 0) := (others => '0')   -- timing violations (CHECK_TIMING)
   );
 end entity hd44780_model;
 
@@ -49,6 +49,7 @@ begin
     variable e_rise_v     : time := -1 sec;
     variable l1_v, l2_v   : std_logic_vector(127 downto 0);
     variable d_v          : natural range 0 to 255;
+    variable dirty_v      : boolean := true;                -- the visible text may have changed
 
     procedure violation(msg : string) is
     begin
@@ -56,6 +57,7 @@ begin
         report "hd44780_model: " & msg severity warning;
         if errors_v < 65535 then
           errors_v := errors_v + 1;
+          violations_o <= std_logic_vector(to_unsigned(errors_v, 16));
         end if;
       end if;
     end procedure violation;
@@ -80,6 +82,7 @@ begin
 
     procedure shift_display(left : boolean) is
     begin
+      dirty_v := true;
       if left then shift_v := (shift_v + 1) mod 40;
       else shift_v := (shift_v + 39) mod 40; end if;
     end procedure shift_display;
@@ -96,11 +99,17 @@ begin
       shift_v      := 0;
       writes_v     := 0;
       busy_until_v := now + 15 ms;   -- the power-on wait
+      dirty_v      := true;
+      writes_o     <= (others => '0');
     end procedure power_on_reset;
 
     procedure publish is
       variable a1_v, a2_v : natural;
     begin
+      if not dirty_v then
+        return;
+      end if;
+      dirty_v := false;
       for i in 0 to 15 loop
         if two_lines_v then
           a1_v := (shift_v + i) mod 40;
@@ -121,10 +130,8 @@ begin
           l2_v(127 - 8 * i downto 120 - 8 * i) := SPACE_c;
         end if;
       end loop;
-      line1_o      <= l1_v;
-      line2_o      <= l2_v;
-      writes_o     <= std_logic_vector(to_unsigned(writes_v, 32));
-      violations_o <= std_logic_vector(to_unsigned(errors_v, 16));
+      line1_o <= l1_v;
+      line2_o <= l2_v;
     end procedure publish;
   begin
     publish;
@@ -158,17 +165,24 @@ begin
           if writes_v < integer'high then
             writes_v := writes_v + 1;
           end if;
+          writes_o <= std_logic_vector(to_unsigned(writes_v, 32));
           d_v      := to_integer(unsigned(lcd_data_i));
           busy_until_v := now + T_CMD_c;
+          if lcd_rs_i = '0' and d_v < 16#40# then
+            dirty_v := true;                    -- an instruction that may change what shows
+          end if;
           if lcd_rs_i = '1' then                -- data write
             if not cgram_v then
-              ddram_v(addr_v) := lcd_data_i;
+              if ddram_v(addr_v) /= lcd_data_i then
+                ddram_v(addr_v) := lcd_data_i;
+                dirty_v := true;
+              end if;
               step_address(increment_v);
               if shift_on_v then
                 shift_display(increment_v);
               end if;
             end if;
-          elsif d_v >= 16#80# then              -- set DDRAM address
+          elsif d_v >= 16#80# then              -- set DDRAM address (the text stays as it is)
             cgram_v := false;
             addr_v  := d_v mod 128;
           elsif d_v >= 16#40# then              -- set CGRAM address
