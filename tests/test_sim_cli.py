@@ -123,3 +123,29 @@ def test_iss_engine_holds_scomp_in_reset_while_key0_is_down(tmp_path):
     assert cmd[1.2] == 127                                # running again from address 0
     keys = {round(float(row["t_s"]), 2): int(row["keys"]) for row in rows}
     assert keys[1.02] == 0b1110 and keys[1.2] == 0b1111
+
+
+@pytest.mark.simulator_required
+def test_iss_and_rtl_engines_agree(tmp_path):
+    """The same firmware, course and seed on the ISS and on the RTL give the
+    same trajectory, byte for byte: the first 12 s of the demo's Right Wall
+    run, where the firmware's adjustments begin (at 9.8 s an IO strobe falls
+    within 2 clocks of a step boundary: with tb.iss_engine.RTL_CYCLE_LAG at 0
+    or 1 instead of 2 the paths part there)."""
+    from robot_model.course import COURSES_DIR
+    text = (COURSES_DIR / "demo.toml").read_text()
+    assert "time_limit_s = 300" in text
+    course = tmp_path / "demo12.toml"
+    course.write_text(text.replace("time_limit_s = 300", "time_limit_s = 12"))
+    for engine in ("iss", "rtl"):
+        rc = main(["sim", "--course", str(course), "--run", "Right Wall", "--engine", engine,
+                   "--out", str(tmp_path / engine), "--quiet"])
+        assert rc == 0
+    a = (tmp_path / "iss" / "demo" / "Right_Wall" / "trajectory.csv").read_text()
+    b = (tmp_path / "rtl" / "demo" / "Right_Wall" / "trajectory.csv").read_text()
+    assert len(a.splitlines()) > 550
+    assert len({line.split(",")[14] for line in a.splitlines()[1:]}) > 2    # the commands vary
+    assert a == b
+    ra = json.loads((tmp_path / "iss" / "demo" / "Right_Wall" / "result.json").read_text())
+    rb = json.loads((tmp_path / "rtl" / "demo" / "Right_Wall" / "result.json").read_text())
+    assert ra["cycles"] == rb["cycles"] and ra["sections"] == rb["sections"]
