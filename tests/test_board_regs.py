@@ -1,0 +1,12 @@
+"""Keys, switches and LEDs (rtl/board_regs.vhd)."""
+from __future__ import annotations
+
+import pytest
+
+from tb import ghdl
+
+
+@pytest.mark.simulator_required
+def test_board_regs_runner():
+    ghdl.build("board_regs", "board_regs", ghdl.rtl("board_regs.vhd"), quiet=True)
+    ghdl.run("board_regs", "board_regs", "tb.cocotb_board_regs", stop_time="1ms", quiet=True)
