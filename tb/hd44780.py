@@ -119,6 +119,10 @@ class HD44780:
         self.busy_until = t_ns + self.timing.power_on
         self.init = _Init()
         self._t_power = t_ns
+        self._first_write = len(getattr(self, "writes", []))   # index of the first write since power-on
+
+    def _writes_since_power(self) -> int:
+        return len(self.writes) - self._first_write
 
     def _error(self, t_ns: int, msg: str) -> None:
         self.errors.append(f"t={t_ns / 1e6:.6f} ms: {msg}")
@@ -177,14 +181,14 @@ class HD44780:
         tm = self.timing
         if self.check_timing:
             if t < self.busy_until:
-                what = "power-on wait" if not self.writes else "the previous instruction's execution time"
+                what = "power-on wait" if not self._writes_since_power() else "the previous instruction's execution time"
                 self._error(t, f"E rose {(self.busy_until - t) / 1000:.3f} us before the end of {what}")
             if t - self._t_rs < tm.t_as:
                 self._error(t, f"RS/RW set {t - self._t_rs} ns before E rose (tAS {tm.t_as} ns)")
             if t - self._t_rise < tm.t_cyce:
                 self._error(t, f"E cycle {t - self._t_rise} ns (tcycE {tm.t_cyce} ns)")
             ini = self.init
-            if ini.function_sets in (1, 2) and len(self.writes) == ini.function_sets and ini.fset_fall:
+            if ini.function_sets in (1, 2) and self._writes_since_power() == ini.function_sets and ini.fset_fall:
                 need = tm.fset1 if ini.function_sets == 1 else tm.fset2
                 gap = t - ini.fset_fall[-1]
                 if gap < need:
@@ -242,7 +246,7 @@ class HD44780:
                 if self.shift_on_write:
                     self._shift_display(self.increment)
             return
-        leading = ini.function_sets == len(self.writes) - 1   # every write so far was a function set
+        leading = ini.function_sets == self._writes_since_power() - 1   # every write so far was a function set
         is_fset = (d & 0xE0) == 0x20
         if not is_fset and ini.function_sets < 3:
             self._error(t, f"init: instruction {d:#04x} before three function sets")

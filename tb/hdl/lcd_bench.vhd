@@ -31,7 +31,15 @@ architecture sim of lcd_bench is
   constant PERIOD_c : time := 1 sec / CLK_HZ;
   signal clk : std_logic := '0';
 begin
-  clk   <= not clk after PERIOD_c / 2;
+  -- a process, not `clk <= not clk after ..`: with GHDL 2.0 and cocotb, a ReadOnly
+  -- callback at time 0 re-ran that concurrent statement and split the clock in two
+  clock_gen : process
+  begin
+    wait for PERIOD_c - PERIOD_c / 2;
+    clk <= '1';
+    wait for PERIOD_c / 2;
+    clk <= '0';
+  end process clock_gen;
   clk_o <= clk;
 
   controller : entity work.slcd
