@@ -34,14 +34,17 @@ async def run_program(dut):
     dut.stop_cycles_i.value = max_cycles & 0xFFFFFFFF
     dut.stop_en_i.value = 1
 
-    # reset (4 clocks) + the run + one instruction's overshoot, with margin
-    backstop = Timer((max_cycles + 64) * period_fs, unit="fs")
+    # reset (4 clocks) + the run + one instruction's overshoot, with margin; GHDL's
+    # time (64-bit fs) caps it
+    backstop_fs = min((max_cycles + 64) * period_fs, int(float(cfg["max_sim_s"]) * 1e15))
+    backstop = Timer(backstop_fs, unit="fs")
     fired = await First(RisingEdge(dut.done_o), backstop)
     await ReadOnly()
     result: dict = {"error": None}
     if fired is backstop:
-        result["error"] = (f"board_sim did not stop within {max_cycles + 64} clocks "
-                           f"(done_o={dut.done_o.value}, cycles_o={dut.cycles_o.value})")
+        result["error"] = (f"the program neither halted nor reached {max_cycles} cycles within "
+                           f"{backstop_fs / 1e15:g} s of simulated time (GHDL simulates at most about "
+                           f"9000 s; lower --max-cycles or raise --clk-hz)")
     halted = dut.halt_o.value == 1
     result.update(
         pc=dut.pc_o.value.to_unsigned(),

@@ -33,6 +33,8 @@ BOARD_TOP = "board_sim"
 BOARD_BUILD = "board"
 RUN_DIR = ROOT / "build" / "run"
 MEM_WORDS = 1024
+#: GHDL's time is a 64-bit count of fs: about 9223 s can be simulated
+MAX_SIM_S = 9000.0
 
 #: signals in the VCD of ``waves`` (GHDL --read-wave-opt syntax)
 WAVE_SIGNALS = """\
@@ -52,7 +54,14 @@ $ version 1.1
 /board_sim/board/io_write
 /board_sim/ledr_o
 /board_sim/ledg_o
-/board_sim/hex*_o
+/board_sim/hex0_o
+/board_sim/hex1_o
+/board_sim/hex2_o
+/board_sim/hex3_o
+/board_sim/hex4_o
+/board_sim/hex5_o
+/board_sim/hex6_o
+/board_sim/hex7_o
 /board_sim/lcd_on_o
 /board_sim/lcd_rs_o
 /board_sim/lcd_en_o
@@ -121,7 +130,7 @@ def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switch
         write_mif(mif, image)
         result_path = work / "result.json"
         cfg = {"result": str(result_path), "clk_hz": clk_hz, "max_cycles": max_cycles,
-               "switches": switches}
+               "switches": switches, "max_sim_s": MAX_SIM_S - 1.0}
         vcd = wave_opt = None
         if waves:
             vcd = Path(waves).resolve()
@@ -129,8 +138,8 @@ def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switch
                 raise UserError(f"--waves {waves}: folder {vcd.parent} does not exist")
             wave_opt = work / "waves.opt"
             wave_opt.write_text(WAVE_SIGNALS)
-        # the run, the LCD's settling (<= 1 s simulated) and margin
-        stop_s = (max_cycles + 1000) / clk_hz + 2.0
+        # the run, the LCD's settling (<= 1 s simulated) and margin, within GHDL's time range
+        stop_s = min((max_cycles + 1000) / clk_hz + 2.0, MAX_SIM_S)
         try:
             ghdl.run(
                 BOARD_BUILD, BOARD_TOP, "tb.cocotb_run",
