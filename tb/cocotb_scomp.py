@@ -123,14 +123,23 @@ def compare(iss: Iss, got: Retired, pc_before: int, word: int, where: str) -> No
                              + ", ".join(fields))
 
 
+async def finish_with_timer(body, dut) -> None:
+    """Run a test body and end with a short Timer even when it fails: a cocotb
+    test that ends right after an edge of the VHDL clock can leave GHDL
+    running to --stop-time."""
+    try:
+        await body(dut)
+    finally:
+        await Timer(1, unit="ns")
+
+
 def load_case() -> dict:
     with open(os.environ["SCOMP_CASE"]) as fh:
         return json.load(fh)
 
 
 # ------------------------------------------------------------------ run_case
-@cocotb.test()
-async def run_case(dut) -> None:
+async def _run_case(dut) -> None:
     """A directed program in lock-step with the ISS, checked against the spec."""
     case = load_case()
     words: list[int] = case["words"]
@@ -207,8 +216,7 @@ async def run_case(dut) -> None:
 
 
 # -------------------------------------------------------------- io_bus_timing
-@cocotb.test()
-async def io_bus_timing(dut) -> None:
+async def _io_bus_timing(dut) -> None:
     """Every clock of a program with IN/OUT: the strobe, write, address and data
     against each instruction's start cycle, and fetch_o in each FETCH clock."""
     case = load_case()
@@ -271,8 +279,7 @@ def _sample(dut) -> tuple[str, str, str, str, int]:
 
 
 # -------------------------------------------------------------- memory_image
-@cocotb.test()
-async def memory_image(dut) -> None:
+async def _memory_image(dut) -> None:
     """The memory as loaded from MEM_INIT_FILE equals the case's words."""
     case = load_case()
     tb = ScompTB(dut)
@@ -282,3 +289,21 @@ async def memory_image(dut) -> None:
     assert not bad, "memory differs from the .mif at " + ", ".join(
         f"0x{a:03X} (0x{mem[a]:04X}, want 0x{case['words'][a]:04X})" for a in bad[:8])
     await Timer(1, unit="ns")
+
+
+@cocotb.test()
+async def run_case(dut) -> None:
+    """A directed program in lock-step with the ISS, checked against the spec."""
+    await finish_with_timer(_run_case, dut)
+
+
+@cocotb.test()
+async def io_bus_timing(dut) -> None:
+    """The IO bus clock by clock."""
+    await finish_with_timer(_io_bus_timing, dut)
+
+
+@cocotb.test()
+async def memory_image(dut) -> None:
+    """The memory as loaded from MEM_INIT_FILE."""
+    await finish_with_timer(_memory_image, dut)

@@ -15,12 +15,16 @@ A program is a whole 1024-word image, a function of its seed alone:
   are reserved opcodes and plain random data (pointers beyond 1023 for
   ILOAD/ISTORE come from those);
 * call chains 1..12 deep (``CALL next; RETURN`` per level), so the 8-entry
-  stack overflows and pops from empty, and counted loops.
+  stack overflows and pops from empty, counted loops, and edge probes
+  (``LOAD e; OP e2`` on the words 0, 1, -1, 0x7FFF, 0x8000 ...).
 
-Random jumps never target their own address; a program holds 1..4
-deliberate halts (JUMP to itself), and self-modified code makes more. The
-runner resets the CPU on a halt, and every RESET_MIN..RESET_MAX instructions
-(which ends endless loops).
+ILOAD/ISTORE mostly take their pointer from 32 pointer words (random bits
+15..10, so beyond 1023, and never into the prologue). Random jumps never
+target their own address; a program holds 1..4 deliberate halts (JUMP to
+itself), and self-modified code makes more. ``RunPolicy`` says when the
+runner resets the CPU (on a halt, and every RESET_MIN..RESET_MAX
+instructions, which ends endless loops) and when it moves on to the next
+program (its prologue overwritten).
 """
 from __future__ import annotations
 
@@ -34,6 +38,9 @@ DEV_REG_COUNT = 8
 DEV_REG_RESET = 0xF000
 DEV_IN_COUNTER = 0xE0
 PROLOGUE_WORDS = 10
+POINTER_WORDS = 32
+#: data words that make the edge cases (sign, overflow, zero, /0, -32768/-1)
+EDGE_WORDS = (0x0000, 0x0001, 0xFFFF, 0x7FFF, 0x8000, 0x8001, 0xFFFE, 0x0002, 0x0010, 0x001F)
 
 _OP = {op.mnemonic: op.code for op in isa.OPS}
 RESERVED_CODES = tuple(c for c in range(64) if c not in isa.BY_CODE)
@@ -81,6 +88,12 @@ def _enc(name: str, operand: int = 0) -> int:
     return isa.encode(_OP[name], operand)
 
 
+def _spare_field(rng: random.Random) -> int:
+    """A non-zero field for an operand-less instruction (ignored by the CPU;
+    read as a pointer by ISTORE it stays out of the prologue)."""
+    return rng.randrange(16, isa.MEM_WORDS)
+
+
 def prologue() -> list[int]:
     """Words 0..9: jump to ((INs so far * 0x2C5) mod 1024) | 0x10 via a stored JUMP
     (bit 4 set keeps the entry out of the prologue)."""
@@ -109,18 +122,19 @@ def _io_port(rng: random.Random) -> int:
     return port | (rng.randrange(4) << 8 if rng.random() < 0.2 else 0)   # IR[9:8] are not the port
 
 
-def random_instruction(rng: random.Random, addr: int) -> int:
-    """One random word for address ``addr``."""
+def random_instruction(rng: random.Random, addr: int, pointers: list[int] | None = None) -> int:
+    """One random word for address ``addr``; ILOAD/ISTORE mostly use one of
+    the ``pointers`` addresses as their pointer's location."""
     pick = rng.random()
     if pick < 0.08:
         return isa.encode(rng.choice(RESERVED_CODES), rng.getrandbits(10))
-    if pick < 0.18:
-        return rng.getrandbits(16)                  # data (and whatever it decodes to)
+    if pick < 0.18:                                  # data (and whatever it decodes to)
+        return rng.choice(EDGE_WORDS) if rng.random() < 0.4 else rng.getrandbits(16)
     name = rng.choices(_NAMES, _CUM)[0]
     op = isa.BY_NAME[name]
     kind = op.operand
     if kind is isa.Operand.NONE:                     # the field is ignored; as a pointer
-        operand = 0 if rng.random() < 0.2 else rng.randrange(16, isa.MEM_WORDS)  # (ISTORE) keep 0 rare
+        operand = 0 if rng.random() < 0.1 else _spare_field(rng)   # (ISTORE) 0 would hit the prologue
     elif kind is isa.Operand.IO:
         operand = _io_port(rng)
     elif kind is isa.Operand.ADDR:
@@ -130,8 +144,12 @@ def random_instruction(rng: random.Random, addr: int) -> int:
                 operand = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
         elif name == "STORE":                        # rarely into the prologue
             operand = rng.randrange(PROLOGUE_WORDS if rng.random() < 0.98 else 0, isa.MEM_WORDS)
+        elif name in ("ILOAD", "ISTORE") and pointers and rng.random() < 0.95:
+            operand = rng.choice(pointers)           # a pointer word (bits 15..10 set at random)
         else:
             operand = rng.randrange(16 if rng.random() < 0.98 else 0, isa.MEM_WORDS)
+    elif kind is isa.Operand.IMM and rng.random() < 0.3:
+        operand = rng.choice((0, 1, 0x3FF, 0x1FF, 0x200, 0x3FE))   # 0, 1, -1, 511, -512, -2
     else:  # IMM, SHIFT: any 10 bits (SHIFT ignores IR[9:5])
         operand = rng.getrandbits(10)
     return isa.encode(op.code, operand)
@@ -151,9 +169,14 @@ def _free_run(rng: random.Random, taken: list[bool], length: int) -> int | None:
 def random_program(seed: int) -> list[int]:
     """The 1024-word image of random program ``seed``."""
     rng = random.Random(seed)
-    words = [random_instruction(rng, a) for a in range(isa.MEM_WORDS)]
+    # pointer words for ILOAD/ISTORE: beyond 1023, but never into the prologue
+    pointers = rng.sample(range(PROLOGUE_WORDS, isa.MEM_WORDS), POINTER_WORDS)
+    words = [random_instruction(rng, a, pointers) for a in range(isa.MEM_WORDS)]
     words[:PROLOGUE_WORDS] = prologue()
     taken = [a < PROLOGUE_WORDS for a in range(isa.MEM_WORDS)]
+    for a in pointers:
+        words[a] = (rng.getrandbits(6) << 10) | rng.randrange(16, isa.MEM_WORDS)
+        taken[a] = True
     # call chains: level i is `CALL <level i+1>; RETURN`, the deepest `RETURN`
     for _ in range(rng.randint(6, 12)):
         depth = rng.randint(1, 12)
@@ -162,9 +185,9 @@ def random_program(seed: int) -> list[int]:
         for i, s in enumerate(starts):
             if i + 1 < len(starts):
                 words[s] = _enc("CALL", starts[i + 1])
-                words[s + 1] = _enc("RETURN")
+                words[s + 1] = _enc("RETURN", _spare_field(rng))
             else:
-                words[s] = _enc("RETURN")
+                words[s] = _enc("RETURN", _spare_field(rng))
         if starts:                                   # enter the chain from a few places
             for _ in range(3):
                 a = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
@@ -180,9 +203,29 @@ def random_program(seed: int) -> list[int]:
         for i in range(body):                        # AC-neutral bodies: the loop ends
             a = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
             words[start + 1 + i] = rng.choice(
-                (_enc("STORE", a), _enc("OUT", _io_port(rng) & 0xFF), _enc("NOP"), _enc("MULT", a)))
+                (_enc("STORE", a), _enc("OUT", _io_port(rng) & 0xFF), _enc("NOP", _spare_field(rng)), _enc("MULT", a)))
         words[start + 1 + body] = _enc("ADDI", -1 & 0x3FF)
         words[start + 2 + body] = _enc("JPOS", start + 1)
+    # edge probes: LOAD <edge word>; <op> <edge word or a jump target>, so the
+    # edge cases meet every ALU, jump, multiply, divide and shift instruction
+    edges = []
+    for value in EDGE_WORDS:
+        a = _free_run(rng, taken, 1)
+        if a is not None:
+            words[a] = value
+            edges.append(a)
+    probe_ops = ("ADD", "SUB", "AND", "OR", "XOR", "MULT", "DIV", "SHIFT2", "SHIFT3", "JNEG", "JPOS", "JZERO")
+    for _ in range(rng.randint(20, 40)):
+        start = _free_run(rng, taken, 2)
+        if start is None or not edges:
+            continue
+        name = rng.choice(probe_ops)
+        if name in _JUMPS:
+            operand = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
+        else:
+            operand = rng.choice(edges)
+        words[start] = _enc("LOAD", rng.choice(edges))
+        words[start + 1] = _enc(name, operand)
     # a few halts (JUMP to itself): the runner restarts the CPU when one executes
     for _ in range(rng.randint(1, 4)):
         a = _free_run(rng, taken, 1)
@@ -195,12 +238,31 @@ RESET_MIN = 100
 RESET_MAX = 1500
 
 
-class ResetSchedule:
-    """When the runner resets the CPU: every RESET_MIN..RESET_MAX
-    instructions (random, from the program's seed), which ends endless loops."""
+def prologue_intact(mem: list[int]) -> bool:
+    """False once the program has overwritten its prologue (word 6 is
+    rewritten by design): restarts would then follow one path."""
+    want = prologue()
+    return all(mem[a] == want[a] for a in range(PROLOGUE_WORDS) if a != 6)
+
+
+class RunPolicy:
+    """When the runner resets the CPU, and when it moves on to the next
+    program: reset on a halt and every RESET_MIN..RESET_MAX instructions
+    (random, from the program's seed), which ends endless loops; end the
+    program at a reset once its prologue has been overwritten."""
 
     def __init__(self, seed: int) -> None:
         self._rng = random.Random(seed * 7919 + 17)
+        self.life = 0
+        self._next = self._rng.randint(RESET_MIN, RESET_MAX)
 
-    def next_interval(self) -> int:
-        return self._rng.randint(RESET_MIN, RESET_MAX)
+    def after_step(self, halted: bool, mem: list[int]) -> str | None:
+        """None to go on, "reset" to reset the CPU, "end" to end this program."""
+        self.life += 1
+        if not halted and self.life < self._next:
+            return None
+        if not prologue_intact(mem):
+            return "end"
+        self.life = 0
+        self._next = self._rng.randint(RESET_MIN, RESET_MAX)
+        return "reset"
