@@ -1,0 +1,723 @@
+; wallfollow_v2.asm -- an improved wall follower: the seed's own recommendations
+; (design report, 5.3 and 5.4) carried out.  docs/firmware.md explains the
+; design and where every constant comes from.
+;
+; * No wait loops: one main loop as fast as SCOMP runs it.  Odometry is
+;   integrated from the absolute encoder counts (never from per-loop guesses),
+;   so the loop rate, and so CLK_HZ, changes nothing but the latency.
+; * Non-cumulative control: a proportional-derivative law on the distance to
+;   the wall and on the robot's angle to it, the angle estimated by an observer
+;   that fuses the encoders (turning rate, exact on a robot that does not slip)
+;   with the side sonar (distance).  Only the side sonar can see a parallel
+;   wall: the diagonal ones (1, 4) look 49 degrees off its normal, beyond the
+;   sonar's specular cut-off, so they are not used (nor enabled).
+; * 0x7FFF for "no echo" wherever a reading is compared, so JNEG/JPOS need no
+;   special cases after the one place a reading is taken in.
+; * The forward distance is averaged over time: every new reading of the two
+;   front sonars is fused into an estimate that the encoders move forward in
+;   between (so the average does not lag behind a moving robot).
+; * Corners: an inside corner is a pivot on the far-side wheel, ended by the
+;   encoders when the heading at the end of the wheels' acceleration (predicted
+;   from the measured wheel speeds) reaches 90 degrees; an outside corner (the
+;   side sonar has lost the wall for OcX of travel) is an arc of about 30 cm round
+;   the corner, ended the same way.  After either, the observer is re-seeded.
+; * The LCD shows the moving state (4 FRWD, 5 ITRN, 6 ADJO, 7 ADJI); the green
+;   LEDs run with the distance travelled, fill up during an inside turn and
+;   empty during an outside one.
+;
+; Sensors enabled: side (5 right / 0 left) and the two front ones (2, 3): a
+; reading of each every 3 x 40 ms.  Switches, keys and the other displays as
+; wallfollow.asm: SW6..SW0 speed, SW10 side (0 = right), KEY3 init, KEY2 go.
+;
+; Names: "W" is the wheel on the wall's side, "F" the far one (right wall:
+; W = right).  dh = dW - dF (counts) is positive when turning away from the wall.
+;
+; Fixed-point units (1 count of the spliced encoder word = 2.062 mm of wheel travel):
+;   D16   side distance estimate, 1/16 mm
+;   P16   angle to the wall, away from it positive, 1/16 count of dh
+;         = 0.537 mrad (90 degrees = 2925)
+;   ds    dW + dF counts = twice the centre's travel in counts = 1.031 mm
+;   Fhat  forward distance estimate, mm (moved by ds units, 3 % short: negligible
+;         over the few cm between two readings)
+
+; ---------------------------------------------------------------- IO map
+SWITCHES:   EQU &H00
+LEDS:       EQU &H01
+TIMER:      EQU &H02
+XIO:        EQU &H03
+SEVENSEG:   EQU &H04
+SEVENSEG2:  EQU &H05
+LCD:        EQU &H06
+GLED:       EQU &H07
+LCDA:       EQU &H08        ; LCD ASCII_EN mode: the word is a state code
+LPOSLOW:    EQU &H80
+LPOSHIGH:   EQU &H81
+LVEL:       EQU &H82
+LVELCMD:    EQU &H83
+RPOSLOW:    EQU &H88
+RPOSHIGH:   EQU &H89
+RVEL:       EQU &H8A
+RVELCMD:    EQU &H8B
+DIST0:      EQU &HA8
+DIST1:      EQU &HA9
+DIST2:      EQU &HAA
+DIST3:      EQU &HAB
+DIST4:      EQU &HAC
+DIST5:      EQU &HAD
+DIST6:      EQU &HAE
+DIST7:      EQU &HAF
+SONAREN:    EQU &HB2
+
+; LCD state codes (docs/architecture.md)
+L_RDY:      EQU 0
+L_KEY2:     EQU 1
+L_FRWD:     EQU 4
+L_ITRN:     EQU 5
+L_ADJO:     EQU 6
+L_ADJI:     EQU 7
+
+; ---------------------------------------------------------------- reset
+            ORG     0
+Start:      LOADI   0
+            OUT     LVELCMD
+            OUT     RVELCMD
+            OUT     SONAREN
+            OUT     LEDS
+            OUT     GLED
+            OUT     SEVENSEG
+            OUT     SEVENSEG2
+            STORE   LcdS
+            OUT     LCDA            ; "RDY!"
+
+WaitK3:     IN      XIO
+            AND     KEY3bit
+            JPOS    WaitK3
+            IN      SWITCHES
+            AND     SpeedMask
+            STORE   Speed
+            SHIFT   6
+            STORE   Speed64
+            IN      SWITCHES
+            AND     SW10bit
+            SHIFT   -10
+            STORE   LeftW           ; 1 = follow a left wall
+            JPOS    InitL
+            LOAD    SonarsR         ; sonars 2, 3, 5
+            JUMP    InitS
+InitL:      LOAD    SonarsL         ; sonars 0, 2, 3
+InitS:      OUT     SONAREN
+            LOADI   L_KEY2
+            CALL    SetLcd          ; "KEY2"
+
+WaitK2:     IN      XIO
+            AND     KEY2bit
+            JPOS    WaitK2
+            CALL    GetL            ; odometry starts here
+            STORE   Lp
+            CALL    GetR
+            STORE   Rp
+            LOADI   0
+            STORE   P16             ; placed parallel to the wall
+            STORE   Trav
+            CALL    Reseed
+
+; ---------------------------------------------------------------- main loop
+Main:       CALL    Odo
+            CALL    Side
+            CALL    Front
+            LOAD    Fhat
+            SUB     ItThr
+            JNEG    ITurn           ; a wall ahead: inside corner
+            LOAD    Lost
+            JZERO   Ctl
+            LOAD    Trav            ; the wall has gone: an outside corner once
+            SUB     LostAt          ; no echo has come back for OcX of travel
+            SUB     OcX
+            JNEG    Ctl
+            JUMP    OTurn
+
+; the PD law: U = Ke e16 + Kp P16 (U = 512 x curvature x track); U > 0 steers
+; toward the wall.  Half = speed x U / 1024: W = speed - Half, F = speed + Half.
+Ctl:        LOAD    D16
+            SUB     Tgt16
+            CALL    ClampE
+            MULT    Ke
+            CALL    MHIr
+            STORE   U
+            LOAD    P16
+            CALL    ClampP
+            MULT    Kp
+            CALL    MHIr
+            ADD     U
+            CALL    ClampU
+            STORE   U
+            LOAD    Speed64
+            MULT    U
+            CALL    MHIr
+            STORE   Half
+            LOAD    Speed
+            SUB     Half
+            CALL    Clamp127
+            STORE   VW
+            LOAD    Speed
+            ADD     Half
+            CALL    Clamp127
+            STORE   VF
+            CALL    Drive
+            LOAD    U               ; the LCD: FRWD within +-UBand, else ADJI / ADJO
+            SUB     UBand
+            JPOS    CtlIn
+            LOAD    U
+            ADD     UBand
+            JNEG    CtlOut
+            LOADI   L_FRWD
+            JUMP    CtlLcd
+CtlIn:      LOADI   L_ADJI
+            JUMP    CtlLcd
+CtlOut:     LOADI   L_ADJO
+CtlLcd:     CALL    SetLcd
+            LOAD    Trav            ; green LEDs: one lit, moving a place every 32 ds
+            SHIFT   -5
+            AND     Seven
+            OR      LeftBit
+            STORE   T1
+            LOADI   1
+            SHIFT2  T1
+            OUT     GLED
+            JUMP    Main
+
+; ---------------------------------------------------------------- inside turn
+; Pivot on the stopped far-side wheel (turning away from the wall) until the
+; heading the robot will have once its wheels are level again reaches 90 deg.
+ITurn:      LOADI   L_ITRN
+            CALL    SetLcd
+            LOADI   0
+            STORE   Turned
+            STORE   VF
+            LOAD    Speed
+            STORE   VW
+            CALL    Drive
+ITloop:     CALL    Odo
+            LOAD    KosI
+            CALL    Predict         ; AC = Turned + the turn still to come
+            STORE   T2
+            SHIFT   3               ; green bar: 8 x turned / 90 degrees LEDs
+            DIV     Turn90
+            CALL    Bar
+            LOAD    T2
+            SUB     Turn90
+            JNEG    ITloop
+            LOAD    P16             ; the new wall is 90 degrees round
+            SUB     P90
+            STORE   P16
+            CALL    Reseed
+            JUMP    Main
+
+; ---------------------------------------------------------------- outside turn
+; The wall ended at LostAt and has not come back within OcX: arc round the
+; corner (W = speed x ArcW/64, F = speed x ArcF/64) until the predicted
+; heading change reaches 90 degrees toward the wall.
+OTurn:      LOADI   L_ADJI
+            CALL    SetLcd
+            LOADI   0
+            STORE   Turned
+            LOAD    Speed
+            MULT    ArcW
+            MLO
+            SHIFT   -6
+            STORE   VW
+            LOAD    Speed
+            MULT    ArcF
+            MLO
+            SHIFT   -6
+            CALL    Clamp127
+            STORE   VF
+            CALL    Drive
+OTloop:     CALL    Odo
+            LOADI   0               ; the turn toward the wall, positive
+            SUB     Turned
+            STORE   Turned
+            LOAD    KosA
+            CALL    Predict
+            STORE   T2
+            LOADI   0
+            SUB     Turned
+            STORE   Turned
+            LOAD    T2
+            SHIFT   3               ; green bar emptying: 8 - 8 x turned / 90
+            DIV     Turn90
+            STORE   T1
+            LOADI   8
+            SUB     T1
+            CALL    Bar
+            LOAD    T2
+            SUB     Turn90
+            JNEG    OTloop
+            LOAD    P16
+            ADD     P90
+            STORE   P16
+            CALL    Reseed
+            JUMP    Main
+
+; ---------------------------------------------------------------- subroutines
+; Reseed: after a corner (or at the start) the side distance is re-learnt from
+; the next fresh reading, nothing is known ahead, and only readings taken from
+; now on count (the registers' present values are remembered as "seen").
+Reseed:     LOADI   1
+            STORE   Fresh
+            LOADI   0
+            STORE   Lost
+            STORE   Near
+            STORE   FFar
+            STORE   Acc
+            LOAD    Tgt16
+            STORE   D16
+            LOAD    Far
+            STORE   Fhat
+            CALL    SideIn
+            STORE   SideP
+            IN      DIST2
+            STORE   F2p
+            IN      DIST3
+            STORE   F3p
+            RETURN
+
+; Predict: AC = Turned + (dv^2 x AC / 65536), dv = LVEL - RVEL: the heading
+; change (dh counts) still to come while the wheels level out at the same
+; speed (KosI: the far wheel accelerating at 300 mm/s^2; KosA: both wheels
+; meeting half-way, one slowing at 750, the other speeding up at 300).
+Predict:    STORE   T1
+            IN      LVEL
+            STORE   T3
+            IN      RVEL
+            SUB     T3
+            STORE   T3
+            MULT    T3
+            MLO                     ; dv^2 (at most 254^2: positive as signed)
+            MULT    T1
+            CALL    MHIr
+            ADD     Turned
+            RETURN
+
+; Bar: AC = n (clamped to 0..8) -> n green LEDs lit from LEDG0 up
+Bar:        JPOS    Bar1
+            LOADI   0
+Bar1:       STORE   T1
+            LOADI   8
+            SUB     T1
+            JPOS    Bar2
+            LOADI   0
+Bar2:       STORE   T1              ; &HFF shifted right by 8 - n
+            LOAD    Bar8
+            SHIFT2  T1
+            OUT     GLED
+            RETURN
+
+; Odo: encoder increments -> ds, dh; Trav, Acc, Turned, Fhat, P16 and D16 moved on
+Odo:        CALL    GetL
+            STORE   T1
+            SUB     Lp
+            STORE   dL              ; left wheel forward travel, counts
+            LOAD    T1
+            STORE   Lp
+            CALL    GetR
+            STORE   T1
+            LOAD    Rp
+            SUB     T1
+            STORE   dR              ; the right count falls going forward
+            LOAD    T1
+            STORE   Rp
+            LOAD    LeftW
+            JPOS    OdoL
+            LOAD    dR
+            STORE   dW
+            LOAD    dL
+            STORE   dF
+            JUMP    Odo2
+OdoL:       LOAD    dL
+            STORE   dW
+            LOAD    dR
+            STORE   dF
+Odo2:       LOAD    dW
+            ADD     dF
+            STORE   ds
+            ADD     Trav
+            STORE   Trav
+            LOAD    ds
+            ADD     Acc
+            STORE   Acc
+            LOAD    Fhat
+            SUB     ds
+            STORE   Fhat
+            LOAD    dW
+            SUB     dF
+            STORE   dh
+            ADD     Turned
+            STORE   Turned
+            LOAD    dh              ; the side sonar sits 76 mm ahead of the axle:
+            MULT    C10             ; turning by dh moves it 0.65 mm = 10.4/16 mm
+            MLO                     ; per count from the wall
+            ADD     D16
+            STORE   D16
+            LOAD    dh
+            SHIFT   4
+            ADD     P16
+            STORE   P16
+            LOAD    ds              ; D16 += travel x sin(angle):
+            MULT    C581            ; ds x 1.031 mm x P16 x 0.537e-3 x 16
+            MLO                     ; = ds x P16 x 581 / 65536
+            MULT    P16
+            CALL    MHIr
+            ADD     D16
+            STORE   D16
+            RETURN
+
+; SideIn: AC = the side sonar's register (DIST5 right, DIST0 left)
+SideIn:     LOAD    LeftW
+            JPOS    SideL
+            IN      DIST5
+            RETURN
+SideL:      IN      DIST0
+            RETURN
+
+; Side: a fresh side reading (the register changed) updates the observer:
+;   nu = r - D (gated to +-Gate, clamped to +-NuMax), A = travel since the
+;   last update (at most 32), D += A x G1 x nu / 65536, P += A x G2 x nu / 65536.
+; No echo or a reading far behind the estimate: Lost is set (LostAt = where
+; it began; a good reading clears it); a reading far nearer three times
+; running: re-seed D from it.
+Side:       CALL    SideIn
+            SUB     SideP
+            JZERO   SdRet
+            ADD     SideP
+            STORE   SideP
+            JNEG    SdFar           ; 0xFFFF: no echo
+            SUB     SideMax
+            JPOS    SdFar
+            LOAD    SideP
+            SHIFT   4
+            STORE   T1              ; r16
+            LOAD    Fresh
+            JZERO   SdUpd
+            LOAD    T1              ; the first reading after a re-seed
+            STORE   D16
+            LOADI   0
+            STORE   Fresh
+            STORE   Acc
+            STORE   Lost
+            RETURN
+SdUpd:      LOAD    T1
+            SUB     D16
+            STORE   Nu
+            SUB     Gate
+            JPOS    SdFar
+            LOAD    Nu
+            ADD     Gate
+            JNEG    SdNear
+            LOADI   0
+            STORE   Lost
+            STORE   Near
+            LOAD    Nu              ; clamp nu to +-NuMax
+            SUB     NuMax
+            JNEG    Sd1
+            LOAD    NuMax
+            STORE   Nu
+Sd1:        LOAD    Nu
+            ADD     NuMax
+            JPOS    Sd2
+            LOADI   0
+            SUB     NuMax
+            STORE   Nu
+Sd2:        LOAD    Acc             ; A = min(Acc, 32); Acc = 0
+            SUB     AccMax
+            JNEG    Sd3
+            LOAD    AccMax
+            JUMP    Sd4
+Sd3:        LOAD    Acc
+Sd4:        STORE   T1
+            LOADI   0
+            STORE   Acc
+            LOAD    T1
+            MULT    G1
+            MLO
+            MULT    Nu
+            CALL    MHIr
+            ADD     D16
+            STORE   D16
+            LOAD    T1
+            MULT    G2
+            MLO
+            MULT    Nu
+            CALL    MHIr
+            ADD     P16
+            STORE   P16
+SdRet:      RETURN
+SdFar:      LOAD    Fresh           ; nothing there (yet) after a re-seed: wait
+            JPOS    SdRet
+            LOAD    Lost
+            JPOS    SdRet
+            LOAD    Trav
+            STORE   LostAt
+            LOADI   1
+            STORE   Lost
+            RETURN
+SdNear:     LOAD    Near
+            ADDI    1
+            STORE   Near
+            ADDI    -3
+            JNEG    SdRet
+            LOAD    SideP
+            SHIFT   4
+            STORE   D16
+            LOADI   0
+            STORE   Near
+            RETURN
+
+; Front: each fresh reading of DIST3 or DIST2 is fused into Fhat
+Front:      IN      DIST3
+            SUB     F3p
+            JZERO   Fr2
+            ADD     F3p
+            STORE   F3p
+            CALL    FUse
+Fr2:        IN      DIST2
+            SUB     F2p
+            JZERO   FrRet
+            ADD     F2p
+            STORE   F2p
+            CALL    FUse
+FrRet:      RETURN
+; FUse: AC = a reading.  Much nearer than Fhat: taken as it is; within FJump:
+; averaged with Fhat; no echo or much farther: ignored, unless three in a
+; row (then nothing is ahead: Fhat = far).
+FUse:       JNEG    FuFar
+            STORE   T1
+            SUB     Fhat
+            ADD     FJump
+            JNEG    FuSet
+            SUB     FJump2
+            JPOS    FuFar
+            LOAD    T1
+            ADD     Fhat
+            SHIFT   -1
+            STORE   Fhat
+            LOADI   0
+            STORE   FFar
+            RETURN
+FuSet:      LOAD    T1
+            STORE   Fhat
+            LOADI   0
+            STORE   FFar
+            RETURN
+FuFar:      LOAD    FFar
+            ADDI    1
+            STORE   FFar
+            ADDI    -3
+            JNEG    FuRet
+            LOAD    Far
+            STORE   Fhat
+            LOADI   0
+            STORE   FFar
+FuRet:      RETURN
+
+; MHIr: after a MULT, AC = the product / 65536 rounded to nearest
+MHIr:       MLO
+            JNEG    MHIup
+            MHI
+            RETURN
+MHIup:      MHI
+            ADDI    1
+            RETURN
+
+; clamps: AC limited to +-EMax, +-PMax, +-UMax, 0..127
+ClampE:     STORE   T1
+            LOAD    EMax
+            JUMP    ClampS
+ClampP:     STORE   T1
+            LOAD    PMax
+            JUMP    ClampS
+ClampU:     STORE   T1
+            LOAD    UMax
+ClampS:     STORE   T3              ; T1 limited to +-T3
+            LOAD    T1
+            SUB     T3
+            JPOS    ClHi
+            LOAD    T1
+            ADD     T3
+            JNEG    ClLo
+            LOAD    T1
+            RETURN
+ClHi:       LOAD    T3
+            RETURN
+ClLo:       LOADI   0
+            SUB     T3
+            RETURN
+Clamp127:   JNEG    C127z
+            STORE   T1
+            SUB     VMax
+            JPOS    C127m
+            LOAD    T1
+            RETURN
+C127z:      LOADI   0
+            RETURN
+C127m:      LOAD    VMax
+            RETURN
+
+; SetLcd: show state AC on the LCD (ASCII_EN), written only when it changes
+SetLcd:     STORE   T1
+            SUB     LcdS
+            JZERO   SetLcd1
+            LOAD    T1
+            STORE   LcdS
+            OUT     LCDA
+SetLcd1:    RETURN
+
+; GetL / GetR: the spliced 16-bit encoder word (LOW >> 8) | (HIGH << 8)
+GetL:       IN      LPOSLOW
+            SHIFT   -8
+            STORE   T3
+            IN      LPOSHIGH
+            SHIFT   8
+            OR      T3
+            RETURN
+GetR:       IN      RPOSLOW
+            SHIFT   -8
+            STORE   T3
+            IN      RPOSHIGH
+            SHIFT   8
+            OR      T3
+            RETURN
+
+; Drive: VW, VF -> the wheels, and the displays (as wallfollow.asm)
+Drive:      LOAD    LeftW
+            JPOS    DrL
+            LOAD    VF
+            STORE   VL
+            LOAD    VW
+            STORE   VR
+            JUMP    Dr2
+DrL:        LOAD    VW
+            STORE   VL
+            LOAD    VF
+            STORE   VR
+Dr2:        LOAD    VL
+            OUT     LVELCMD
+            LOAD    VR
+            OUT     RVELCMD
+            LOAD    VL              ; SEVENSEG: left byte | right byte
+            AND     LowByte
+            SHIFT   8
+            STORE   T3
+            LOAD    VR
+            AND     LowByte
+            OR      T3
+            OUT     SEVENSEG
+            LOAD    VL              ; SEVENSEG2: robot speed in mm/s
+            ADD     VR
+            MULT    C125
+            MLO
+            DIV     C127
+            OUT     SEVENSEG2
+            LOAD    VR              ; red LEDs 7 and 8 rotated by |VR - VL| / 4
+            SUB     VL
+            JNEG    DrRight
+            SHIFT   -2
+            CALL    Cap7
+            OR      LeftBit
+            JUMP    DrLeds
+DrRight:    XOR     AllOnes
+            ADDI    1
+            SHIFT   -2
+            CALL    Cap7
+DrLeds:     STORE   T3
+            LOAD    LedBase
+            SHIFT3  T3
+            OUT     LEDS
+            RETURN
+Cap7:       ADDI    -7
+            JPOS    Cap7a
+            ADDI    7
+            RETURN
+Cap7a:      LOADI   7
+            RETURN
+
+; ---------------------------------------------------------------- constants
+KEY2bit:    DW      &B010
+KEY3bit:    DW      &B100
+SpeedMask:  DW      &H007F
+SW10bit:    DW      &H0400
+SonarsR:    DW      &B00101100      ; sonars 2, 3, 5
+SonarsL:    DW      &B00001101      ; sonars 0, 2, 3
+Far:        DW      &H7FFF
+ItThr:      DW      280             ; inside turn when the wall ahead is this near (mm)
+Tgt16:      DW      3200            ; 200 mm x 16
+Ke:         DW      8054            ; U per e16 = 0.1229 (x 65536)
+Kp:         DW      27683           ; U per P16 = 0.4224 (x 65536)
+EMax:       DW      1600            ; e clamped to +-100 mm
+PMax:       DW      2000            ; angle clamped to +-61 degrees
+UMax:       DW      900             ; U clamped: curvature at most 1/137 mm
+UBand:      DW      40              ; |U| within this shows FRWD
+G1:         DW      901             ; observer: distance gain per mm of travel
+G2:         DW      349             ; observer: angle gain per mm of travel
+Gate:       DW      1600            ; innovation gate, 100 mm x 16
+NuMax:      DW      800             ; innovation clamp, 50 mm x 16
+AccMax:     DW      32
+SideMax:    DW      800             ; side readings beyond 80 cm: no wall
+FJump:      DW      150             ; front readings within 15 cm of Fhat are averaged
+FJump2:     DW      300             ; (2 x FJump)
+Turn90:     DW      183             ; 90 degrees in dh counts: 0.5 pi 240 mm x 0.4849
+P90:        DW      2925            ; 90 degrees in P16
+KosI:       DW      821             ; see Predict
+KosA:       DW      287
+OcX:        DW      30              ; travel without an echo before an outside turn (ds units)
+ArcW:       DW      38              ; arc round an outside corner: W = 0.6 speed,
+ArcF:       DW      90              ; F = 1.4 speed (radius 30 cm)
+C10:        DW      10
+C581:       DW      581
+VMax:       DW      127
+Seven:      DW      7
+Bar8:       DW      &H00FF
+LowByte:    DW      &H00FF
+C125:       DW      125
+C127:       DW      127
+LeftBit:    DW      &H0010          ; SHIFT2/SHIFT3 operand bit 4: 1 = left
+AllOnes:    DW      &HFFFF
+LedBase:    DW      &H0180          ; LEDR8 and LEDR7
+
+; ---------------------------------------------------------------- variables
+Speed:      DW      0
+Speed64:    DW      0
+LeftW:      DW      0
+LcdS:       DW      0
+Lp:         DW      0
+Rp:         DW      0
+dL:         DW      0
+dR:         DW      0
+dW:         DW      0
+dF:         DW      0
+ds:         DW      0
+dh:         DW      0
+Trav:       DW      0
+Acc:        DW      0
+Turned:     DW      0
+D16:        DW      0
+P16:        DW      0
+Fhat:       DW      0
+Fresh:      DW      0
+Lost:       DW      0
+LostAt:     DW      0
+Near:       DW      0
+FFar:       DW      0
+SideP:      DW      0
+F2p:        DW      0
+F3p:        DW      0
+Nu:         DW      0
+U:          DW      0
+Half:       DW      0
+VW:         DW      0
+VF:         DW      0
+VL:         DW      0
+VR:         DW      0
+T1:         DW      0
+T2:         DW      0
+T3:         DW      0
