@@ -1,6 +1,8 @@
 """tb/run_rtl.py: `scomp run --engine rtl` gives the ISS's numbers, TIMER included."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from scomp.asm import assemble
@@ -146,7 +148,14 @@ def test_build_is_cached_and_runs_clean_up(monkeypatch):
         raise AssertionError("rebuilt although no source changed")
 
     monkeypatch.setattr(ghdl, "build", no_build)
-    before = set(run_rtl.RUN_DIR.glob("run-*"))
+    made = []
+    real_mkdtemp = run_rtl.tempfile.mkdtemp
+
+    def mkdtemp(*a, **k):
+        made.append(real_mkdtemp(*a, **k))
+        return made[-1]
+
+    monkeypatch.setattr(run_rtl.tempfile, "mkdtemp", mkdtemp)
     res = run_rtl.run_program(words("Here: JUMP Here\n"), 100, 100_000)
     assert res["halted"]
-    assert set(run_rtl.RUN_DIR.glob("run-*")) == before, "a good run left its folder behind"
+    assert len(made) == 1 and not Path(made[0]).exists(), "a good run left its folder behind"
