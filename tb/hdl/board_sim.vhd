@@ -80,6 +80,7 @@ architecture sim of board_sim is
   signal clk         : std_logic := '0';
   signal stopped     : std_logic;
   signal done        : std_logic;
+  signal limit_hi, limit_lo : natural range 0 to 65535 := 0;
   signal lcd_frame   : std_logic;
   signal frames      : natural range 0 to 65535 := 0;
 begin
@@ -117,10 +118,16 @@ begin
   -- cycle number reaches stop_cycles_i. The counter ports are refreshed when the run is
   -- done and whenever sample_i toggles (at the next falling edge). done_o rises when the
   -- clock stops, or at the falling edge after halt_o rose (PC still the JUMP's target).
+  -- the stop limit as integers, converted only when it changes (not every clock)
+  stop_limit : process (stop_cycles_i)
+  begin
+    limit_hi <= to_integer(unsigned(to_01(stop_cycles_i(31 downto 16))));
+    limit_lo <= to_integer(unsigned(to_01(stop_cycles_i(15 downto 0))));
+  end process stop_limit;
+
   clock_and_counters : process
     -- 32-bit counts as two integer halves (integer arithmetic is fast; unsigned is not)
     variable cyc_lo_v, cyc_hi_v, ins_lo_v, ins_hi_v : natural range 0 to 65535 := 0;
-    variable lim_lo_v, lim_hi_v : natural range 0 to 65535;
     variable running_v : boolean := false;
     variable stop_v    : boolean;
     variable halted_v  : boolean := false;
@@ -139,9 +146,7 @@ begin
       wait for LOW_c;
       stop_v := false;
       if stop_en_i = '1' and fetch_o = '1' and rstn_o = '1' and halt_o = '0' then
-        lim_hi_v := to_integer(unsigned(to_01(stop_cycles_i(31 downto 16))));
-        lim_lo_v := to_integer(unsigned(to_01(stop_cycles_i(15 downto 0))));
-        stop_v   := cyc_hi_v > lim_hi_v or (cyc_hi_v = lim_hi_v and cyc_lo_v >= lim_lo_v);
+        stop_v := cyc_hi_v > limit_hi or (cyc_hi_v = limit_hi and cyc_lo_v >= limit_lo);
       end if;
       if stop_v then
         if stopped = '0' then
