@@ -79,6 +79,8 @@ architecture rtl of scomp is
   end function to_word;
 
   signal mem : mem_t := mem_init;
+  -- the state, for waveforms only (a scalar: measured free in the bench)
+  signal state : state_t := FETCH;
 
   -- Operands of the LPM stand-ins. They are loaded only in the DECODE clock of
   -- an instruction that uses the unit, so the units stay idle otherwise.
@@ -447,6 +449,7 @@ begin
             goto_fetch;
         end case;
       end if;
+      state <= state_v;
     end if;
   end process cpu;
 
