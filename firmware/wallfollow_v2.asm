@@ -274,6 +274,10 @@ Reseed:     LOADI   1
             STORE   D16
             LOAD    Far
             STORE   Fhat
+            IN      TIMER
+            STORE   SideT
+            STORE   F2t
+            STORE   F3t
             CALL    SideIn
             STORE   SideP
             IN      DIST2
@@ -386,11 +390,12 @@ SideL:      IN      DIST0
 ; No echo or a reading far behind the estimate: Lost is set (LostAt = where
 ; it began; a good reading clears it); a reading far nearer three times
 ; running: re-seed D from it.
-Side:       CALL    SideIn
-            SUB     SideP
+Side:       LOAD    PSide
+            STORE   Ptr
+            CALL    SideIn
+            CALL    Chk
             JZERO   SdRet
-            ADD     SideP
-            STORE   SideP
+            LOAD    SideP
             JNEG    SdFar           ; 0xFFFF: no echo
             SUB     SideMax
             JPOS    SdFar
@@ -474,17 +479,19 @@ SdNear:     LOAD    Near
             RETURN
 
 ; Front: each fresh reading of DIST3 or DIST2 is fused into Fhat
-Front:      IN      DIST3
-            SUB     F3p
+Front:      LOAD    PF3
+            STORE   Ptr
+            IN      DIST3
+            CALL    Chk
             JZERO   Fr2
-            ADD     F3p
-            STORE   F3p
+            LOAD    F3p
             CALL    FUse
-Fr2:        IN      DIST2
-            SUB     F2p
+Fr2:        LOAD    PF2
+            STORE   Ptr
+            IN      DIST2
+            CALL    Chk
             JZERO   FrRet
-            ADD     F2p
-            STORE   F2p
+            LOAD    F2p
             CALL    FUse
 FrRet:      RETURN
 ; FUse: AC = a reading.  Much nearer than Fhat: taken as it is; within FJump:
@@ -519,6 +526,36 @@ FuFar:      LOAD    FFar
             LOADI   0
             STORE   FFar
 FuRet:      RETURN
+
+; Chk: is AC, a sonar register's value, a fresh reading?  Ptr points at the
+; sensor's pair {last value, TIMER when it was taken}.  A DIST register
+; changes only when a ping ends, but a ping can give the same value as the
+; last one (no noise, or no echo twice): so a value counts as fresh when it
+; has changed, or when it has stayed for StaleT ticks of TIMER (100-200 ms,
+; more than the 120 ms between two pings of one sensor).  AC = 1 if fresh
+; (and the pair updated), else 0.
+Chk:        STORE   T2
+            LOAD    Ptr
+            ADDI    1
+            STORE   Ptr2
+            IN      TIMER
+            STORE   T1
+            ILOAD   Ptr
+            SUB     T2
+            JZERO   ChkSame
+            LOAD    T2
+            ISTORE  Ptr
+ChkNew:     LOAD    T1
+            ISTORE  Ptr2
+            LOADI   1
+            RETURN
+ChkSame:    ILOAD   Ptr2
+            SUB     T1
+            ADD     StaleT          ; taken + StaleT - now > 0: not stale yet
+            JNEG    ChkNew
+            JZERO   ChkNew
+            LOADI   0
+            RETURN
 
 ; MHIr: after a MULT, AC = the product / 65536 rounded to nearest
 MHIr:       MLO
@@ -662,6 +699,10 @@ G2:         DW      349             ; observer: angle gain per mm of travel
 Gate:       DW      1600            ; innovation gate, 100 mm x 16
 NuMax:      DW      800             ; innovation clamp, 50 mm x 16
 AccMax:     DW      32
+StaleT:     DW      2               ; TIMER ticks after which an unchanged reading is fresh again
+PSide:      DW      SideP
+PF2:        DW      F2p
+PF3:        DW      F3p
 SideMax:    DW      800             ; side readings beyond 80 cm: no wall
 FJump:      DW      150             ; front readings within 15 cm of Fhat are averaged
 FJump2:     DW      300             ; (2 x FJump)
@@ -708,9 +749,14 @@ Lost:       DW      0
 LostAt:     DW      0
 Near:       DW      0
 FFar:       DW      0
-SideP:      DW      0
+SideP:      DW      0               ; sonar {last value, TIMER then} pairs (Chk)
+SideT:      DW      0
 F2p:        DW      0
+F2t:        DW      0
 F3p:        DW      0
+F3t:        DW      0
+Ptr:        DW      0
+Ptr2:       DW      0
 Nu:         DW      0
 U:          DW      0
 Half:       DW      0
