@@ -18,12 +18,12 @@ entity slcd is
     io_data_i  : in  std_logic_vector(15 downto 0);  -- the bus (OUT data)
     cs_lcd_i   : in  std_logic;                      -- LCD (0x06): hex mode
     cs_lcda_i  : in  std_logic;                      -- LCDA (0x08): ASCII_EN mode
-    lcd_on_o   : out std_logic := '0';                      -- module power, '0' during reset
-    lcd_rs_o   : out std_logic := '0';                      -- 0 = command, 1 = data
+    lcd_on_o   : out std_logic := '0';               -- module power, '0' during reset
+    lcd_rs_o   : out std_logic := '0';               -- 0 = command, 1 = data
     lcd_rw_o   : out std_logic;                      -- tied low (write only)
-    lcd_en_o   : out std_logic := '0';                      -- E: the module latches on its falling edge
+    lcd_en_o   : out std_logic := '0';               -- E: the module latches on its falling edge
     lcd_data_o : out std_logic_vector(7 downto 0) := (others => '0');
-    frame_o    : out std_logic := '0'                      -- one clock after each full rewrite of both lines
+    frame_o    : out std_logic := '0'                -- one clock after each full rewrite of both lines
   );
 end entity slcd;
 

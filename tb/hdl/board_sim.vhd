@@ -111,13 +111,6 @@ begin
   -- (outputs of de2_top go straight to the ports and are read back from there:
   -- an intermediate signal assignment would cost a process wake on each change)
 
-  -- The clock, and the run counters as variables of the same process (no extra process
-  -- or signal event per clock). Before each rising edge it counts the clock that ends
-  -- there: cycles from the first FETCH after reset until halt_o is set, and FETCH clocks
-  -- as instructions. With stop_en_i it holds the clock low at the first FETCH whose
-  -- cycle number reaches stop_cycles_i. The counter ports are refreshed when the run is
-  -- done and whenever sample_i toggles (at the next falling edge). done_o rises when the
-  -- clock stops, or at the falling edge after halt_o rose (PC still the JUMP's target).
   -- the stop limit as integers, converted only when it changes (not every clock)
   stop_limit : process (stop_cycles_i)
   begin
@@ -125,6 +118,13 @@ begin
     limit_lo <= to_integer(unsigned(to_01(stop_cycles_i(15 downto 0))));
   end process stop_limit;
 
+  -- The clock, and the run counters as variables of the same process (no extra process
+  -- or signal event per clock). Before each rising edge it counts the clock that ends
+  -- there: cycles from the first FETCH after reset until halt_o is set, and FETCH clocks
+  -- as instructions. With stop_en_i it holds the clock low at the first FETCH whose
+  -- cycle number reaches stop_cycles_i. The counter ports are refreshed when the run is
+  -- done and whenever sample_i toggles (at the next falling edge). done_o rises when the
+  -- clock stops, or at the falling edge after halt_o rose (PC still the JUMP's target).
   clock_and_counters : process
     -- 32-bit counts as two integer halves (integer arithmetic is fast; unsigned is not)
     variable cyc_lo_v, cyc_hi_v, ins_lo_v, ins_hi_v : natural range 0 to 65535 := 0;
