@@ -202,8 +202,8 @@ def random_program(seed: int) -> list[int]:
         words[start] = _enc("LOADI", rng.randint(1, 40))
         for i in range(body):                        # AC-neutral bodies: the loop ends
             a = rng.randrange(PROLOGUE_WORDS, isa.MEM_WORDS)
-            words[start + 1 + i] = rng.choice(
-                (_enc("STORE", a), _enc("OUT", _io_port(rng) & 0xFF), _enc("NOP", _spare_field(rng)), _enc("MULT", a)))
+            words[start + 1 + i] = rng.choice((_enc("STORE", a), _enc("OUT", _io_port(rng) & 0xFF),
+                                               _enc("NOP", _spare_field(rng)), _enc("MULT", a)))
         words[start + 1 + body] = _enc("ADDI", -1 & 0x3FF)
         words[start + 2 + body] = _enc("JPOS", start + 1)
     # edge probes: LOAD <edge word>; <op> <edge word or a jump target>, so the

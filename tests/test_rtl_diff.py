@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import time
 from collections import Counter
 
@@ -134,6 +135,7 @@ def test_scomp_diff_runner() -> None:
         programs += 1
         seed += 1
     elapsed = time.perf_counter() - t_start
+    shutil.rmtree(work, ignore_errors=True)          # kept only when a run fails
     print(f"\nlock-step RTL vs ISS: {done} random instructions, {cycles} cycles, {programs} programs "
           f"(seeds {first_seed}..{seed - 1}, {early} ended early), {resets} resets ({halts} on halt), no mismatch, "
           f"{elapsed:.1f} s ({done / elapsed:,.0f} instructions/s)")

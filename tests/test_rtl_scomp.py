@@ -18,9 +18,7 @@ the opcode table and the ISS; memory is compared word by word at the end.
 from __future__ import annotations
 
 import json
-import os
 import re
-import subprocess
 from pathlib import Path
 
 import pytest
