@@ -51,6 +51,15 @@ def _apply(w: _PortWriter, inp) -> None:
 
 @cocotb.test()
 async def cosim(dut):
+    try:
+        await _cosim(dut)
+    finally:
+        # end on a Timer, never right after an edge of the VHDL clock, even on
+        # failure: otherwise GHDL 2.0 can keep simulating until --stop-time
+        await Timer(1, unit="ns")
+
+
+async def _cosim(dut):
     cfg = json.loads(os.environ["SCOMP_COSIM"])
     with open(cfg["session"], "rb") as fh:
         session = pickle.load(fh)
@@ -83,4 +92,3 @@ async def cosim(dut):
     tmp = Path(cfg["result"] + ".tmp")
     tmp.write_text(json.dumps(result))
     tmp.replace(cfg["result"])
-    await Timer(1, unit="ns")
