@@ -199,10 +199,14 @@ def parse_mif(text: str, filename: str = "<mif>", depth: int = DEPTH, width: int
     for key in ("DEPTH", "WIDTH"):
         if key not in header:
             raise r.fail(f"{key} is missing from the header", line)
-    for key, want in (("DEPTH", depth), ("WIDTH", width)):
-        val, vline = header[key]
-        if not val.isdigit() or int(val) != want:
-            raise r.fail(f"{key} = {val}, but SCOMP's memory has {key} = {want}", vline)
+    val, vline = header["WIDTH"]
+    if not val.isdigit() or int(val) != width:
+        raise r.fail(f"WIDTH = {val}, but SCOMP's memory has WIDTH = {width}", vline)
+    # a smaller image (as the VHDL reader, rtl/mif_pkg.vhd) loads at 0, the rest of memory 0
+    val, vline = header["DEPTH"]
+    if not val.isdigit() or not 1 <= int(val) <= depth:
+        raise r.fail(f"DEPTH = {val}, but SCOMP's memory has DEPTH = {depth} (a smaller image is zero-filled)", vline)
+    file_depth = int(val)
     radix = {}
     for key in ("ADDRESS_RADIX", "DATA_RADIX"):
         val, vline = header.get(key, ("HEX", line))
@@ -233,8 +237,8 @@ def parse_mif(text: str, filename: str = "<mif>", depth: int = DEPTH, width: int
         else:
             first = last = _number(tok, radix["ADDRESS_RADIX"], line, filename, "address")
             is_range = False
-        if not 0 <= first <= last < depth:
-            raise r.fail(f"address {tok if not is_range else f'[{a_tok}..{b_tok}]'} outside 0..{depth - 1:X} (hex)", line)
+        if not 0 <= first <= last < file_depth:
+            raise r.fail(f"address {tok if not is_range else f'[{a_tok}..{b_tok}]'} outside 0..{file_depth - 1:X} (hex)", line)
         r.expect(":")
         values: list[int] = []
         while r.peek() not in (";", None):
@@ -252,7 +256,7 @@ def parse_mif(text: str, filename: str = "<mif>", depth: int = DEPTH, width: int
             for k, a in enumerate(range(first, last + 1)):
                 words[a] = values[k % len(values)]
         else:
-            if first + len(values) > depth:
+            if first + len(values) > file_depth:
                 raise r.fail(f"{len(values)} data values from address {tok} run past the end of memory", line)
             for k, v in enumerate(values):
                 words[first + k] = v

@@ -80,7 +80,8 @@ def _line_of(err: UserError) -> int:
 
 
 @pytest.mark.parametrize("body, line, fragment", [
-    ("DEPTH = 512;\nWIDTH = 16;\nCONTENT\nBEGIN\nEND;", 1, "DEPTH = 512"),
+    ("DEPTH = 2048;\nWIDTH = 16;\nCONTENT\nBEGIN\nEND;", 1, "DEPTH = 2048"),
+    ("DEPTH = 512;\nWIDTH = 16;\nCONTENT\nBEGIN\n200 : 1234;\nEND;", 5, "outside 0..1FF"),
     ("DEPTH = 1024;\nWIDTH = 8;\nCONTENT\nBEGIN\nEND;", 2, "WIDTH = 8"),
     ("WIDTH = 16;\nCONTENT\nBEGIN\nEND;", 2, "DEPTH is missing"),
     ("DEPTH = 1024;\nWIDTH = 16;\nDATA_RADIX = XYZ;\nCONTENT\nBEGIN\nEND;", 3, "not one of"),
@@ -119,3 +120,9 @@ def test_atomic_writer_all_or_nothing(tmp_path):
     write_files_atomically({a: "A", tmp_path / "b.txt": "B"})
     assert a.read_text() == "A" and (tmp_path / "b.txt").read_text() == "B"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
+
+
+def test_smaller_depth_is_zero_filled_like_the_vhdl_reader():
+    words = parse_mif("DEPTH = 16;\nWIDTH = 16;\nCONTENT\nBEGIN\n[0..F] : 1;\n3 : ABCD;\nEND;", "small.mif")
+    assert len(words) == 1024
+    assert words[:4] == [1, 1, 1, 0xABCD] and words[15] == 1 and words[16:] == [0] * 1008
