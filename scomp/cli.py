@@ -49,6 +49,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--engine", choices=("rtl", "iss"), default="rtl")
     s.add_argument("--sonar", help="sonar preset (ideal|realistic), default realistic")
     s.add_argument("--robot", help="robot description TOML (default robot_model/amigobot.toml)")
+    s.add_argument("--keys", help="the operator's key presses, 'KEYk@AT[:HOLD],...' in simulated "
+                   "seconds (default 'KEY3@0.5:0.2,KEY2@1.0:0.2'; KEY0 resets SCOMP)")
     s.add_argument("--waves", action="store_true", help="also write VCD dumps")
     s.add_argument("--out", help="output folder (default build/sim)")
     s.add_argument("--json", action="store_true", help="print each result.json line")

@@ -87,6 +87,22 @@ def _s16(v: int) -> int:
     return v - 0x10000 if v & 0x8000 else v
 
 
+def parse_keys(text: str) -> tuple[KeyPress, ...]:
+    """``"KEY3@0.5:0.2,KEY2@1.0"``: KEY k pressed at AT seconds, held HOLD (default 0.2) s."""
+    out = []
+    for item in filter(None, (t.strip() for t in text.split(","))):
+        try:
+            name, rest = item.split("@", 1)
+            at, _, hold = rest.partition(":")
+            key = int(name.strip().upper().removeprefix("KEY"))
+            out.append(KeyPress(key, float(at), float(hold) if hold else 0.2))
+        except ValueError:
+            raise UserError(f"--keys: {item!r} is not KEYk@AT[:HOLD] (e.g. KEY3@0.5:0.2)") from None
+    if not out:
+        raise UserError("--keys: no key press given (e.g. KEY3@0.5,KEY2@1.0)")
+    return _keys(out)
+
+
 def _keys(schedule: Any) -> tuple[KeyPress, ...]:
     if schedule is None:
         return DEFAULT_KEYS

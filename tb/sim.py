@@ -105,7 +105,7 @@ def format_table(results: Sequence[dict], title: str | None = None) -> str:
 def cli_sim(args) -> int:
     from robot_model.config import load_robot
     from robot_model.course import load_course
-    from tb.cosim_core import CosimSession, run_dir
+    from tb.cosim_core import CosimSession, parse_keys, run_dir
 
     robot = load_robot(args.robot)
     robot.preset(args.sonar)                            # an unknown preset fails now
@@ -121,13 +121,15 @@ def cli_sim(args) -> int:
     engine = getattr(args, "engine", None) or "rtl"
     words, mif_path = load_firmware(fw, out_root / course.safe_name)
 
+    keys = parse_keys(args.keys) if getattr(args, "keys", None) else None
     results = []
     for run in runs:
         out_dir = run_dir(out_root, course, run)
         session = CosimSession(course, run, firmware=_label(fw), robot_file=robot.path,
                                sonar_preset=args.sonar, seed=args.seed, clk_hz=clk_hz,
                                out_dir=out_dir, waves=args.waves,
-                               progress=False if args.quiet else None, switches=args.switches)
+                               progress=False if args.quiet else None, switches=args.switches,
+                               key_schedule=keys)
         if engine == "iss":
             from tb.iss_engine import run_session_iss
             result = run_session_iss(session, words)

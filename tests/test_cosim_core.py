@@ -229,3 +229,31 @@ def test_progress_line_when_forced(course, tmp_path, capsys):
 
 def test_run_dir_is_filesystem_safe(course):
     assert run_dir(Path("build/sim"), course, course.runs[0]) == Path("build/sim/box/Into_the_wall")
+
+
+def test_parse_keys_flag():
+    from tb.cosim_core import KeyPress, parse_keys
+    assert parse_keys("KEY3@0.5:0.3, key2@1.25") == (KeyPress(3, 0.5, 0.3), KeyPress(2, 1.25, 0.2))
+    assert parse_keys("0@2") == (KeyPress(0, 2.0, 0.2),)
+    for bad in ("KEY3", "KEY9@1", "KEYx@1", "KEY2@-1", ""):
+        with pytest.raises(UserError, match="key"):
+            parse_keys(bad)
+
+
+def test_sim_keys_flag_changes_the_start(tmp_path):
+    """Pressing KEY2 later delays the robot's first motion by the same amount."""
+    import json
+    import subprocess
+    import sys
+    from scomp import ROOT
+    starts = []
+    for keys in ("KEY3@0.5,KEY2@1.0", "KEY3@0.5,KEY2@3.0"):
+        proc = subprocess.run([sys.executable, "-m", "scomp.cli", "sim", "--course", "straight",
+                               "--run", "Right Wall", "--engine", "iss", "--keys", keys, "--json",
+                               "--quiet", "--out", str(tmp_path / keys.replace(",", "_"))],
+                              cwd=ROOT, capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, proc.stderr
+        res = json.loads([l for l in proc.stdout.splitlines() if l.startswith("{")][-1])
+        starts.append(res["start_time_s"])
+    assert 1.0 <= starts[0] < 1.5
+    assert abs((starts[1] - starts[0]) - 2.0) < 0.3
