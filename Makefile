@@ -13,6 +13,9 @@ CLK_HZ   ?=
 WAVES    ?=
 OUT      ?=
 ENGINE   ?=
+KEYS     ?=
+RUN      ?=
+SONAR    ?=
 # number of random instructions in the RTL-vs-ISS differential test
 DIFF_INSTRUCTIONS ?=
 # pytest-xdist workers (auto = one per core)
@@ -41,7 +44,8 @@ sim: setup
 	  $(if $(FIRMWARE),--firmware $(FIRMWARE)) $(if $(SWITCHES),--switches $(SWITCHES)) \
 	  $(if $(SEED),--seed $(SEED)) $(if $(CLK_HZ),--clk-hz $(CLK_HZ)) \
 	  $(if $(filter 1 yes true,$(WAVES)),--waves) $(if $(OUT),--out $(OUT)) \
-	  $(if $(ENGINE),--engine $(ENGINE))
+	  $(if $(ENGINE),--engine $(ENGINE)) $(if $(KEYS),--keys '$(KEYS)') \
+	  $(if $(RUN),--run '$(RUN)') $(if $(SONAR),--sonar $(SONAR))
 
 bench: setup
 	@$(PY) -m tb.bench --out build/bench.json
