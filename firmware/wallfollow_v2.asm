@@ -138,7 +138,16 @@ Main:       CALL    Odo
 
 ; the PD law: U = Ke e16 + Kp P16 (U = 512 x curvature x track); U > 0 steers
 ; toward the wall.  Half = speed x U / 1024: W = speed - Half, F = speed + Half.
-Ctl:        LOAD    D16
+Ctl:        LOAD    Fresh           ; no wall seen since the last corner for
+            JZERO   CtlPD           ; SearchX of travel: curve gently toward
+            LOAD    Trav            ; the wall's side until one turns up
+            SUB     FreshAt         ; (after a corner sharper or gentler
+            SUB     SearchX         ; than 90 degrees)
+            JNEG    CtlPD
+            LOAD    USearch
+            STORE   U
+            JUMP    CtlV
+CtlPD:      LOAD    D16
             SUB     Tgt16
             CALL    ClampE
             MULT    Ke
@@ -151,7 +160,7 @@ Ctl:        LOAD    D16
             ADD     U
             CALL    ClampU
             STORE   U
-            LOAD    Speed64
+CtlV:       LOAD    Speed64
             MULT    U
             CALL    MHIr
             STORE   Half
@@ -198,6 +207,8 @@ ITurn:      LOADI   L_ITRN
             STORE   VW
             CALL    Drive
 ITloop:     CALL    Odo
+            LOAD    Turned
+            STORE   T2
             LOAD    KosI
             CALL    Predict         ; AC = Turned + the turn still to come
             STORE   T2
@@ -216,34 +227,61 @@ ITloop:     CALL    Odo
 ; ---------------------------------------------------------------- outside turn
 ; The wall ended at LostAt and has not come back within OcX: arc round the
 ; corner (W = speed x ArcW/64, F = speed x ArcF/64) until the predicted
-; heading change reaches 90 degrees toward the wall.
+; heading change reaches 90 degrees toward the wall.  Round a real corner the
+; side sonar sees the new wall again before GapTh (it does from about 55
+; degrees on, in either sonar preset); if it has not, this is a doorway, not a
+; corner: the arc is driven back in reverse to where it began, and the robot
+; goes straight on (heading held by the encoders) until a wall turns up again.
 OTurn:      LOADI   L_ADJI
             CALL    SetLcd
             LOADI   0
             STORE   Turned
+            STORE   Seen
             LOAD    Speed
             MULT    ArcW
             MLO
             SHIFT   -6
+            STORE   ArcVW
             STORE   VW
             LOAD    Speed
             MULT    ArcF
             MLO
             SHIFT   -6
             CALL    Clamp127
+            STORE   ArcVF
             STORE   VF
             CALL    Drive
 OTloop:     CALL    Odo
-            LOADI   0               ; the turn toward the wall, positive
+            LOADI   0               ; Tw: the turn toward the wall so far
             SUB     Turned
-            STORE   Turned
+            STORE   Tw
+            LOAD    PSide           ; a fresh echo from beyond SeenTh: a wall is there
+            STORE   Ptr
+            CALL    SideIn
+            CALL    Chk
+            JZERO   OTnone
+            LOAD    SideP
+            JNEG    OTnone
+            SUB     SideMax
+            JPOS    OTnone
+            LOAD    Tw
+            SUB     SeenTh
+            JNEG    OTnone
+            LOADI   1
+            STORE   Seen
+            LOAD    SideP           ; nearer than ArcStop: the robot is already
+            SUB     ArcStop         ; turning past the new wall (a corner of
+            JNEG    OTend           ; less than 90 degrees): the arc ends here
+OTnone:     LOAD    Seen
+            JPOS    OTgo
+            LOAD    Tw
+            SUB     GapTh
+            JPOS    OTgap
+OTgo:       LOAD    Tw
+            STORE   T2
             LOAD    KosA
             CALL    Predict
             STORE   T2
-            LOADI   0
-            SUB     Turned
-            STORE   Turned
-            LOAD    T2
             SHIFT   3               ; green bar emptying: 8 - 8 x turned / 90
             DIV     Turn90
             STORE   T1
@@ -253,10 +291,30 @@ OTloop:     CALL    Odo
             LOAD    T2
             SUB     Turn90
             JNEG    OTloop
-            LOAD    P16
-            ADD     P90
+OTend:      LOAD    Tw              ; the new wall is as far round as the robot
+            STORE   T2              ; will have turned once the wheels are level
+            LOAD    KosA            ; (90 degrees, or less if the arc ended early)
+            CALL    Predict
+            SHIFT   4
+            ADD     P16
             STORE   P16
             CALL    Reseed
+            JUMP    Main
+OTgap:      LOADI   L_ADJO          ; a doorway: back out along the arc
+            CALL    SetLcd
+            LOADI   0
+            SUB     ArcVW
+            STORE   VW
+            LOADI   0
+            SUB     ArcVF
+            STORE   VF
+            CALL    Drive
+OTrev:      CALL    Odo
+            LOADI   0
+            SUB     Turned
+            SUB     RevEnd
+            JPOS    OTrev
+            CALL    Reseed          ; Fresh: no outside turn until a wall is seen
             JUMP    Main
 
 ; ---------------------------------------------------------------- subroutines
@@ -265,6 +323,8 @@ OTloop:     CALL    Odo
 ; now on count (the registers' present values are remembered as "seen").
 Reseed:     LOADI   1
             STORE   Fresh
+            LOAD    Trav
+            STORE   FreshAt
             LOADI   0
             STORE   Lost
             STORE   Near
@@ -286,7 +346,7 @@ Reseed:     LOADI   1
             STORE   F3p
             RETURN
 
-; Predict: AC = Turned + (dv^2 x AC / 65536), dv = LVEL - RVEL: the heading
+; Predict: AC = T2 + (dv^2 x AC / 65536), dv = LVEL - RVEL: the heading
 ; change (dh counts) still to come while the wheels level out at the same
 ; speed (KosI: the far wheel accelerating at 300 mm/s^2; KosA: both wheels
 ; meeting half-way, one slowing at 750, the other speeding up at 300).
@@ -300,7 +360,7 @@ Predict:    STORE   T1
             MLO                     ; dv^2 (at most 254^2: positive as signed)
             MULT    T1
             CALL    MHIr
-            ADD     Turned
+            ADD     T2
             RETURN
 
 ; Bar: AC = n (clamped to 0..8) -> n green LEDs lit from LEDG0 up
@@ -406,6 +466,8 @@ Side:       LOAD    PSide
             JZERO   SdUpd
             LOAD    T1              ; the first reading after a re-seed
             STORE   D16
+            LOAD    AcqN0           ; the next AcqN0 updates with the fast gains
+            STORE   AcqN
             LOADI   0
             STORE   Fresh
             STORE   Acc
@@ -442,15 +504,27 @@ Sd3:        LOAD    Acc
 Sd4:        STORE   T1
             LOADI   0
             STORE   Acc
-            LOAD    T1
-            MULT    G1
+            LOAD    G1
+            STORE   Ga
+            LOAD    G2
+            STORE   Gb
+            LOAD    AcqN            ; just after a corner: acquire faster
+            JZERO   Sd5
+            ADDI    -1
+            STORE   AcqN
+            LOAD    G1a
+            STORE   Ga
+            LOAD    G2a
+            STORE   Gb
+Sd5:        LOAD    T1
+            MULT    Ga
             MLO
             MULT    Nu
             CALL    MHIr
             ADD     D16
             STORE   D16
             LOAD    T1
-            MULT    G2
+            MULT    Gb
             MLO
             MULT    Nu
             CALL    MHIr
@@ -696,6 +770,11 @@ UMax:       DW      900             ; U clamped: curvature at most 1/137 mm
 UBand:      DW      40              ; |U| within this shows FRWD
 G1:         DW      901             ; observer: distance gain per mm of travel
 G2:         DW      349             ; observer: angle gain per mm of travel
+G1a:        DW      901             ; the same while acquiring a new wall
+G2a:        DW      1396            ; (4 x G2)
+AcqN0:      DW      6               ; updates with G1a, G2a after a corner
+SearchX:    DW      400             ; travel without a wall before the search curve
+USearch:    DW      200             ; its U (radius about 60 cm)
 Gate:       DW      1600            ; innovation gate, 100 mm x 16
 NuMax:      DW      800             ; innovation clamp, 50 mm x 16
 AccMax:     DW      32
@@ -713,6 +792,10 @@ KosA:       DW      287
 OcX:        DW      30              ; travel without an echo before an outside turn (ds units)
 ArcW:       DW      38              ; arc round an outside corner: W = 0.6 speed,
 ArcF:       DW      90              ; F = 1.4 speed (radius 30 cm)
+SeenTh:     DW      41              ; 20 degrees (dh counts): echoes from the old wall's end do not count
+GapTh:      DW      132             ; 65 degrees: no echo by then -> a doorway
+ArcStop:    DW      185             ; an echo nearer than this in an arc ends it (mm)
+RevEnd:     DW      4               ; backing out ends this near the start heading (dh counts)
 C10:        DW      10
 C581:       DW      581
 VMax:       DW      127
@@ -745,6 +828,10 @@ D16:        DW      0
 P16:        DW      0
 Fhat:       DW      0
 Fresh:      DW      0
+FreshAt:    DW      0
+AcqN:       DW      0
+Ga:         DW      0
+Gb:         DW      0
 Lost:       DW      0
 LostAt:     DW      0
 Near:       DW      0
@@ -760,6 +847,10 @@ Ptr2:       DW      0
 Nu:         DW      0
 U:          DW      0
 Half:       DW      0
+Tw:         DW      0
+Seen:       DW      0
+ArcVW:      DW      0
+ArcVF:      DW      0
 VW:         DW      0
 VF:         DW      0
 VL:         DW      0
