@@ -99,6 +99,23 @@ WaitK3:     IN      XIO
             IN      SWITCHES
             AND     SpeedMask
             STORE   Speed
+            SHIFT   6               ; the wheel-state limits: speed * 64 * (1 -+ Swing/64)
+            STORE   T1
+            LOAD    Speed
+            MULT    Swing
+            MLO
+            STORE   T2
+            LOAD    T1
+            SUB     T2
+            STORE   WLo
+            LOAD    T1
+            ADD     T2
+            STORE   WHi
+            SUB     WMax
+            JNEG    InitW
+            LOAD    WMax
+            STORE   WHi
+InitW:
             IN      SWITCHES
             AND     SW10bit
             SHIFT   -10
@@ -123,6 +140,9 @@ WaitK2:     IN      XIO
 Forward:    LOAD    Speed
             STORE   VL
             STORE   VR
+            SHIFT   6
+            STORE   WL              ; the wheel states, 1/64 command units
+            STORE   WR
             CALL    Drive
             LOADI   0
             STORE   State           ; 0 = forward
@@ -152,31 +172,39 @@ Adjust:     STORE   State
             STORE   Err
             MULT    K1
             MLO
-            STORE   D1              ; k1 (R1 - 20)
+            STORE   D1              ; k1 (R1 - 20), in 1/64 command units
             LOAD    Err
             MULT    K2
             MLO
             STORE   D2              ; k2 (R1 - 20)
             LOAD    LeftW
             JPOS    AdjL
-            LOAD    VR              ; right wall: the right wheel is inside
+            LOAD    WR              ; right wall: the right wheel is inside
             SUB     D1
             CALL    Clamp
-            STORE   VR
-            LOAD    VL
+            STORE   WR
+            LOAD    WL
             ADD     D2
             CALL    Clamp
-            STORE   VL
+            STORE   WL
             JUMP    AdjWait
-AdjL:       LOAD    VL              ; left wall: the left wheel is inside
+AdjL:       LOAD    WL              ; left wall: the left wheel is inside
             SUB     D1
             CALL    Clamp
-            STORE   VL
-            LOAD    VR
+            STORE   WL
+            LOAD    WR
             ADD     D2
             CALL    Clamp
+            STORE   WR
+AdjWait:    LOAD    WL              ; command = w / 64, rounded
+            ADDI    32
+            SHIFT   -6
+            STORE   VL
+            LOAD    WR
+            ADDI    32
+            SHIFT   -6
             STORE   VR
-AdjWait:    CALL    Drive
+            CALL    Drive
             OUT     TIMER           ; the seed's 100 ms wait loop
 AdjTick:    IN      TIMER
             JZERO   AdjTick
@@ -280,15 +308,18 @@ CapR:       JNEG    CapC
 CapC:       LOAD    LatCap
             RETURN
 
-; Clamp: AC limited to 0..VMax
-Clamp:      JNEG    ClZero
-            SUB     VMax
-            JPOS    ClMax
-            ADD     VMax
+; Clamp: a wheel state (1/64 command units) limited to WLo..WHi
+Clamp:      STORE   T1
+            SUB     WLo
+            JNEG    ClLo
+            LOAD    T1
+            SUB     WHi
+            JPOS    ClHi
+            LOAD    T1
             RETURN
-ClZero:     LOADI   0
+ClLo:       LOAD    WLo
             RETURN
-ClMax:      LOAD    VMax
+ClHi:       LOAD    WHi
             RETURN
 
 ; GetL / GetR: the spliced 16-bit encoder word (LOW >> 8) | (HIGH << 8)
@@ -363,9 +394,10 @@ BandLo:     DW      190             ; 20 cm - 1 cm
 LatCap:     DW      &H0140          ; 320 mm lateral cap
 Far:        DW      &H7FFF
 Ten:        DW      10
-K1:         DW      1
-K2:         DW      1
-VMax:       DW      127
+K1:         DW      48
+K2:         DW      48
+WMax:       DW      8128            ; 127 * 64
+Swing:      DW      24              ; each wheel within speed * (1 +- 24/64)
 Turn90:     DW      181             ; 0.5 pi * 24 cm * 4.85 counts/cm (seed: 154)
 Bar8:       DW      &H00FF
 LowByte:    DW      &H00FF
@@ -379,8 +411,12 @@ LedBase:    DW      &H0180          ; LEDR8 and LEDR7
 Speed:      DW      0
 LeftW:      DW      0
 State:      DW      0               ; 0 forward, 1 adj out, 2 adj in, 3 inside turn
-VL:         DW      0
+VL:         DW      0               ; wheel commands
 VR:         DW      0
+WL:         DW      0               ; wheel states of the adjustment law, 1/64 unit
+WR:         DW      0
+WLo:        DW      0               ; their limits
+WHi:        DW      0
 R1:         DW      0
 Err:        DW      0
 D1:         DW      0
