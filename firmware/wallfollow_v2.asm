@@ -95,6 +95,9 @@ WaitK3:     IN      XIO
             IN      SWITCHES
             AND     SpeedMask
             STORE   Speed
+            ADD     ItBase          ; the inside-turn distance grows with the
+            STORE   ItThr           ; speed (the stopping wheel's travel, the sonar's lag)
+            LOAD    Speed
             SHIFT   6
             STORE   Speed64
             IN      SWITCHES
@@ -142,7 +145,7 @@ Ctl:        LOAD    Fresh           ; no wall seen since the last corner for
             JZERO   CtlPD           ; SearchX of travel: curve gently toward
             LOAD    Trav            ; the wall's side until one turns up
             SUB     FreshAt         ; (after a corner sharper or gentler
-            SUB     SearchX         ; than 90 degrees)
+            SUB     SrchX           ; than 90 degrees)
             JNEG    CtlPD
             LOAD    USearch
             STORE   U
@@ -221,6 +224,7 @@ ITloop:     CALL    Odo
             LOAD    P16             ; the new wall is 90 degrees round
             SUB     P90
             STORE   P16
+            CALL    Settle
             CALL    Reseed
             JUMP    Main
 
@@ -291,12 +295,14 @@ OTgo:       LOAD    Tw
             LOAD    T2
             SUB     Turn90
             JNEG    OTloop
-OTend:      LOAD    Tw              ; the new wall is as far round as the robot
-            STORE   T2              ; will have turned once the wheels are level
-            LOAD    KosA            ; (90 degrees, or less if the arc ended early)
-            CALL    Predict
-            SHIFT   4
-            ADD     P16
+            LOAD    P16             ; the new wall is 90 degrees round
+            ADD     P90
+            STORE   P16
+            CALL    Settle
+            CALL    Reseed
+            JUMP    Main
+OTend:      CALL    Settle          ; ended early: parallel to the new wall
+            LOADI   0               ; once the wheels are level
             STORE   P16
             CALL    Reseed
             JUMP    Main
@@ -314,10 +320,30 @@ OTrev:      CALL    Odo
             SUB     Turned
             SUB     RevEnd
             JPOS    OTrev
-            CALL    Reseed          ; Fresh: no outside turn until a wall is seen
+            CALL    Reseed          ; Fresh: no outside turn until a wall is seen,
+            LOAD    DoorX           ; and no search curve while crossing the door
+            STORE   SrchX
             JUMP    Main
 
 ; ---------------------------------------------------------------- subroutines
+; Settle: both wheels at the speed; wait (integrating the odometry) until they
+; are level, so the turn has really ended before the sonars are listened to again
+Settle:     LOAD    Speed
+            STORE   VW
+            STORE   VF
+            CALL    Drive
+Settle1:    CALL    Odo
+            IN      LVEL
+            STORE   T1
+            IN      RVEL
+            SUB     T1
+            JPOS    Settle2
+            XOR     AllOnes
+            ADDI    1
+Settle2:    ADDI    -1              ; |RVEL - LVEL| <= 1
+            JPOS    Settle1
+            RETURN
+
 ; Reseed: after a corner (or at the start) the side distance is re-learnt from
 ; the next fresh reading, nothing is known ahead, and only readings taken from
 ; now on count (the registers' present values are remembered as "seen").
@@ -325,6 +351,8 @@ Reseed:     LOADI   1
             STORE   Fresh
             LOAD    Trav
             STORE   FreshAt
+            LOAD    SearchX
+            STORE   SrchX
             LOADI   0
             STORE   Lost
             STORE   Near
@@ -760,7 +788,7 @@ SW10bit:    DW      &H0400
 SonarsR:    DW      &B00101100      ; sonars 2, 3, 5
 SonarsL:    DW      &B00001101      ; sonars 0, 2, 3
 Far:        DW      &H7FFF
-ItThr:      DW      280             ; inside turn when the wall ahead is this near (mm)
+ItBase:     DW      270             ; inside turn when the wall ahead is ItBase + speed mm near
 Tgt16:      DW      3200            ; 200 mm x 16
 Ke:         DW      8054            ; U per e16 = 0.1229 (x 65536)
 Kp:         DW      27683           ; U per P16 = 0.4224 (x 65536)
@@ -773,8 +801,9 @@ G2:         DW      349             ; observer: angle gain per mm of travel
 G1a:        DW      901             ; the same while acquiring a new wall
 G2a:        DW      1396            ; (4 x G2)
 AcqN0:      DW      6               ; updates with G1a, G2a after a corner
-SearchX:    DW      400             ; travel without a wall before the search curve
-USearch:    DW      200             ; its U (radius about 60 cm)
+SearchX:    DW      100             ; travel without a wall before the search curve
+DoorX:      DW      800             ; (after backing out of a doorway)
+USearch:    DW      400             ; its U (radius about 30 cm)
 Gate:       DW      1600            ; innovation gate, 100 mm x 16
 NuMax:      DW      800             ; innovation clamp, 50 mm x 16
 AccMax:     DW      32
@@ -811,6 +840,7 @@ LedBase:    DW      &H0180          ; LEDR8 and LEDR7
 ; ---------------------------------------------------------------- variables
 Speed:      DW      0
 Speed64:    DW      0
+ItThr:      DW      0
 LeftW:      DW      0
 LcdS:       DW      0
 Lp:         DW      0
@@ -829,6 +859,7 @@ P16:        DW      0
 Fhat:       DW      0
 Fresh:      DW      0
 FreshAt:    DW      0
+SrchX:      DW      0
 AcqN:       DW      0
 Ga:         DW      0
 Gb:         DW      0
