@@ -474,7 +474,8 @@ SideL:      IN      DIST0
 
 ; Side: a fresh side reading (the register changed) updates the observer:
 ;   nu = r - D (gated to +-Gate, clamped to +-NuMax), A = travel since the
-;   last update (at most 32), D += A x G1 x nu / 65536, P += A x G2 x nu / 65536.
+;   last update (at most 32), D += A x nu x G1 / 65536, P += A x nu x G2 / 65536
+;   (A x nu first: it fits 16 bits, and G1, G2 may then be up to 32767).
 ; No echo or a reading far behind the estimate: Lost is set (LostAt = where
 ; it began; a good reading clears it); a reading far nearer three times
 ; running: re-seed D from it.
@@ -544,17 +545,16 @@ Sd4:        STORE   T1
             STORE   Ga
             LOAD    G2a
             STORE   Gb
-Sd5:        LOAD    T1
-            MULT    Ga
-            MLO
+Sd5:        LOAD    T1              ; A x nu: at most 32 x 800, a 16-bit product
             MULT    Nu
+            MLO
+            STORE   T1
+            MULT    Ga
             CALL    MHIr
             ADD     D16
             STORE   D16
             LOAD    T1
             MULT    Gb
-            MLO
-            MULT    Nu
             CALL    MHIr
             ADD     P16
             STORE   P16
@@ -598,8 +598,8 @@ Fr2:        LOAD    PF2
 FrRet:      RETURN
 ; FUse: AC = a reading.  Much nearer than Fhat: taken as it is; within FJump:
 ; averaged with Fhat; no echo or much farther: ignored, unless three in a
-; row (then nothing is ahead: Fhat = far).
-FUse:       JNEG    FuFar
+; row (then the last of them is believed: nothing there, or a farther wall).
+FUse:       JNEG    FuNone
             STORE   T1
             SUB     Fhat
             ADD     FJump
@@ -618,12 +618,14 @@ FuSet:      LOAD    T1
             LOADI   0
             STORE   FFar
             RETURN
+FuNone:     LOAD    Far
+            STORE   T1
 FuFar:      LOAD    FFar
             ADDI    1
             STORE   FFar
             ADDI    -3
             JNEG    FuRet
-            LOAD    Far
+            LOAD    T1
             STORE   Fhat
             LOADI   0
             STORE   FFar

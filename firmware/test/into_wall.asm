@@ -1,0 +1,50 @@
+; into_wall.asm -- test firmware: drive straight into whatever is ahead.
+; On KEY2 both wheels get the speed on SW6..SW0 (32 when they read 0) and
+; never stop: a co-simulation of it must end in a collision.  The front
+; sonars (2, 3) are on; SEVENSEG shows min(DIST2, DIST3) (0xFFFF = no echo
+; counts as far), the LCD shows FRWD while driving.
+SWITCHES:   EQU &H00
+XIO:        EQU &H03
+SEVENSEG:   EQU &H04
+LCDA:       EQU &H08
+LVELCMD:    EQU &H83
+RVELCMD:    EQU &H8B
+DIST2:      EQU &HAA
+DIST3:      EQU &HAB
+SONAREN:    EQU &HB2
+
+            ORG     0
+            LOAD    Sonars
+            OUT     SONAREN
+            LOADI   1
+            OUT     LCDA
+Wait:       IN      XIO
+            AND     KEY2bit
+            JPOS    Wait
+            IN      SWITCHES
+            AND     SpeedMask
+            JPOS    Go
+            LOADI   32
+Go:         OUT     LVELCMD
+            OUT     RVELCMD
+            LOADI   4
+            OUT     LCDA
+Show:       IN      DIST2
+            JNEG    Show3           ; no echo on 2: show 3 as it is
+            STORE   T
+            IN      DIST3
+            JNEG    Show2
+            SUB     T
+            JNEG    Show3b
+Show2:      LOAD    T
+            JUMP    Out
+Show3b:     ADD     T
+            JUMP    Out
+Show3:      IN      DIST3
+Out:        OUT     SEVENSEG
+            JUMP    Show
+
+Sonars:     DW      &B00001100
+KEY2bit:    DW      &B010
+SpeedMask:  DW      &H007F
+T:          DW      0

@@ -1,0 +1,558 @@
+"""The wall-following firmwares (firmware/wallfollow.asm, firmware/wallfollow_v2.asm)
+and the small test firmwares (firmware/test/*.asm).
+
+Two kinds of test:
+
+* scenario tests on the ISS: the Board's input registers (dist, lpos/rpos,
+  lvel/rvel, keys, switches) are set by hand and the commands and displays
+  the firmware writes are checked, state by state (fast, no plant);
+* end-to-end co-simulations on the ISS engine (tb.iss_engine) over short
+  courses, scored by the plant's ground truth.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+
+from scomp.asm import assemble_file
+from scomp.devices import IO_NAMES, LCDA_WORDS, Board
+from scomp.iss import Iss
+
+ROOT = Path(__file__).resolve().parents[1]
+FW1 = ROOT / "firmware" / "wallfollow.asm"
+FW2 = ROOT / "firmware" / "wallfollow_v2.asm"
+TEST_FW = sorted((ROOT / "firmware" / "test").glob("*.asm"))
+NO_ECHO = 0xFFFF
+SPEED = 32
+RIGHT, LEFT = 0x0020, 0x0420            # the demo's switch words (SW10 = left wall)
+KEY1, KEY2, KEY3 = 1, 2, 3
+
+
+def s16(v: int) -> int:
+    v &= 0xFFFF
+    return v - 0x10000 if v & 0x8000 else v
+
+
+class Rig:
+    """One firmware on the ISS with a Board whose inputs the test sets by hand."""
+
+    def __init__(self, path: Path, switches: int = RIGHT, clk_hz: int = 100_000) -> None:
+        self.prog = assemble_file(path)
+        self.board = Board(clk_hz, switches)
+        self.cpu = Iss(self.prog.words, self.board)
+        self.clk = clk_hz
+        self.lcount = 0                  # spliced encoder counts of forward travel
+        self.rcount = 0
+
+    # time and keys
+    def run(self, seconds: float) -> None:
+        self.cpu.run_until(self.cpu.cycles + round(seconds * self.clk))
+
+    def press(self, key: int, hold: float = 0.2) -> None:
+        self.board.keys &= ~(1 << key)
+        self.run(hold)
+        self.board.keys |= 1 << key
+
+    def start(self) -> None:
+        self.run(0.2)
+        self.press(KEY3)
+        self.run(0.1)
+        self.press(KEY2, hold=0.02)
+
+    # sensors
+    def sonar(self, **readings: int) -> None:
+        for k, v in readings.items():
+            self.board.dist[int(k[1:])] = v
+
+    def travel(self, left: int, right: int) -> None:
+        """Both wheels forward by so many spliced counts (1 count = 256 raw
+        counts; the right count falls going forward)."""
+        self.lcount += left
+        self.rcount += right
+        self.board.lpos = (self.lcount * 256) & 0xFFFFFFFF
+        self.board.rpos = (-self.rcount * 256) & 0xFFFFFFFF
+
+    # outputs
+    @property
+    def cmds(self) -> tuple[int, int]:
+        return self.board.lvelcmd, self.board.rvelcmd
+
+    @property
+    def lcd(self) -> str:
+        assert self.board.lcd_mode == "ascii", "the firmware writes state codes to LCDA"
+        return LCDA_WORDS[self.board.lcd] if self.board.lcd < len(LCDA_WORDS) else f"?{self.board.lcd}"
+
+    def var(self, name: str) -> int:
+        return s16(self.cpu.mem[self.prog.value(name)])
+
+
+# ====================================================================== both
+@pytest.mark.parametrize("path", [FW1, FW2, *TEST_FW], ids=lambda p: p.name)
+def test_assembles_and_uses_the_io_map_names(path):
+    prog = assemble_file(path)
+    assert 20 < len(prog.used) <= 1024
+    names = {k.upper(): v for k, v in prog.symbols.items()}
+    used_io = [n for n in IO_NAMES if n in names]
+    assert used_io, "the IO addresses come from the EQU table"
+    for n in used_io:
+        assert names[n] == IO_NAMES[n], f"{path.name}: {n} = {names[n]:#x}, the IO map says {IO_NAMES[n]:#x}"
+
+
+@pytest.mark.parametrize("path", [FW1, FW2], ids=lambda p: p.name)
+def test_the_full_io_table_is_there(path):
+    names = {k.upper() for k in assemble_file(path).symbols}
+    assert set(IO_NAMES) <= names
+
+
+@pytest.mark.parametrize("path,sonars_r,sonars_l,moving", [
+    (FW1, 0b00111100, 0b00001111, ("RGHT", "LEFT")),
+    (FW2, 0b00101100, 0b00001101, ("FRWD", "FRWD")),
+], ids=["v1", "v2"])
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_start_up_keys(path, sonars_r, sonars_l, moving, side):
+    rig = Rig(path, RIGHT if side == "right" else LEFT)
+    rig.sonar(d0=200, d5=200)
+    rig.run(0.3)
+    assert rig.lcd == "RDY!" and rig.cmds == (0, 0) and rig.board.sonaren == 0
+    rig.press(KEY2)                          # KEY2 before KEY3: nothing happens
+    rig.press(KEY1)
+    rig.run(0.3)
+    assert rig.lcd == "RDY!" and rig.cmds == (0, 0) and rig.board.sonaren == 0
+    rig.press(KEY3)                          # KEY3 initialises
+    rig.run(0.3)
+    assert rig.lcd == "KEY2" and rig.cmds == (0, 0)
+    assert rig.board.sonaren == (sonars_r if side == "right" else sonars_l)
+    rig.press(KEY2, hold=0.05)               # KEY2 starts
+    assert rig.cmds == (SPEED, SPEED)
+    assert rig.lcd == (moving[0] if side == "right" else moving[1])
+
+
+# ====================================================================== v1
+def v1_law(w: int, err_cm: int, sign: int, lo: int, hi: int) -> int:
+    """The documented law in 1/64 command units: w +- 48 err, clamped."""
+    return max(lo, min(hi, w + sign * 48 * err_cm))
+
+
+def cmd_of(w: int) -> int:
+    return (w + 32) >> 6
+
+
+@pytest.mark.parametrize("reading,err", [(250, 5), (150, -5), (NO_ECHO, 12), (600, 12), (215, 1)])
+def test_v1_adjusts_cumulatively_every_100_ms(reading, err):
+    rig = Rig(FW1)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d4=NO_ECHO, d5=200)
+    rig.start()
+    assert rig.cmds == (SPEED, SPEED) and rig.var("State") == 0
+    rig.sonar(d5=reading)                   # no echo counts as the 0x0140 cap
+    lo, hi = SPEED * 64 - SPEED * 24, SPEED * 64 + SPEED * 24
+    steps, times = [], []
+    for i in range(160):                     # 0.8 s in 5 ms looks
+        rig.run(0.005)
+        w = (rig.var("WL"), rig.var("WR"))
+        if not steps or w != steps[-1][0]:
+            rig.run(0.002)                   # the commands follow a few instructions later
+            steps.append((w, rig.cmds))
+            times.append(i * 0.005)
+    wl = wr = SPEED * 64
+    expect = []
+    while len(expect) < 8:
+        wr = v1_law(wr, err, -1, lo, hi)     # right wall: the right wheel is inside
+        wl = v1_law(wl, err, +1, lo, hi)
+        if expect and expect[-1][0] == (wl, wr):
+            break                            # at the wheels' limits: no more change
+        expect.append(((wl, wr), (cmd_of(wl), cmd_of(wr))))
+    assert steps == expect
+    assert len(steps) == {1: 8, 5: 4, -5: 4, 12: 2}[err]
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    assert all(0.095 <= g <= 0.115 for g in gaps), gaps
+    assert rig.var("State") == (2 if err > 0 else 1)
+    left, right = rig.cmds
+    assert (left > right) == (err > 0)       # too far: turn toward the wall (right)
+
+
+def test_v1_left_wall_mirrors_the_law():
+    rig = Rig(FW1, LEFT)
+    rig.sonar(d0=200, d1=NO_ECHO, d2=NO_ECHO, d3=NO_ECHO)
+    rig.start()
+    rig.sonar(d0=260)                        # 6 cm too far from the left wall
+    rig.run(0.02)
+    assert rig.cmds == (cmd_of(SPEED * 64 - 48 * 6), cmd_of(SPEED * 64 + 48 * 6))
+
+
+def test_v1_back_in_the_band_goes_straight():
+    rig = Rig(FW1)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d4=NO_ECHO, d5=240)
+    rig.start()
+    rig.run(0.35)
+    assert rig.cmds[0] > rig.cmds[1]
+    rig.sonar(d5=205)                        # within 20 +- 1 cm
+    rig.run(0.15)
+    assert rig.cmds == (SPEED, SPEED) and rig.var("State") == 0
+
+
+def test_v1_lateral_is_the_min_of_two_sonars():
+    rig = Rig(FW1)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d4=180, d5=NO_ECHO)    # 4 near, 5 nothing
+    rig.start()
+    rig.run(0.02)
+    assert rig.var("R1") == 180 and rig.var("State") == 1     # adjust outward
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_v1_inside_turn_stops_at_181_counts(side):
+    rig = Rig(FW1, RIGHT if side == "right" else LEFT)
+    rig.sonar(d0=200, d1=NO_ECHO, d2=NO_ECHO, d3=NO_ECHO, d4=NO_ECHO, d5=200)
+    rig.start()
+    rig.sonar(d3=330)
+    rig.run(0.05)
+    assert rig.cmds == (SPEED, SPEED)        # 33 cm ahead: not yet (IT_THR = 32.2 cm)
+    rig.sonar(d3=321)
+    rig.run(0.05)
+    # the inside wheel of the turn stopped, the other one driven
+    assert rig.cmds == ((0, SPEED) if side == "right" else (SPEED, 0)) and rig.var("State") == 3
+
+    def turn(counts):                        # the driven wheel's travel so far
+        if side == "right":
+            rig.travel(0, counts - rig.rcount)
+        else:
+            rig.travel(counts - rig.lcount, 0)
+        rig.run(0.02)
+
+    turn(90)
+    assert rig.board.gled == 0b0000_0111     # 8 x 90 / 181 = 3.98: 3 LEDs of the bar
+    turn(180)
+    assert rig.cmds == ((0, SPEED) if side == "right" else (SPEED, 0))
+    assert rig.board.gled == 0b0111_1111
+    rig.sonar(d3=NO_ECHO)
+    turn(181)                                # C1 - C2 = 181: 90 degrees
+    assert rig.cmds == (SPEED, SPEED) and rig.var("State") == 0 and rig.board.gled == 0
+
+
+def test_v1_turn_bar_counts_the_difference_not_the_travel():
+    rig = Rig(FW1)
+    rig.sonar(d2=NO_ECHO, d3=300, d4=NO_ECHO, d5=200)
+    rig.start()
+    rig.run(0.02)
+    rig.travel(100, 100 + 180)               # both wheels moved: C1 - C2 = 180
+    rig.run(0.02)
+    assert rig.var("State") == 3
+    rig.sonar(d3=NO_ECHO)
+    rig.travel(0, 1)
+    rig.run(0.02)
+    assert rig.var("State") == 0
+
+
+def test_v1_displays():
+    rig = Rig(FW1)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d4=NO_ECHO, d5=300)     # 10 cm too far
+    rig.start()
+    rig.run(0.25)                            # three steps
+    vl, vr = rig.cmds
+    b = rig.board
+    assert b.sevenseg == (vl << 8) | vr
+    assert b.sevenseg2 == (vl + vr) * 125 // 127                # mm/s
+    diff = vr - vl                           # turning right: the LEDs go right
+    assert diff < 0 and b.leds == (0x0180 >> min(7, -diff // 4))
+    rig.sonar(d5=100)                        # too close: back toward the left
+    rig.run(1.0)
+    vl, vr = rig.cmds
+    assert vr > vl and b.leds == ((0x0180 << min(7, (vr - vl) // 4)) & 0xFFFF)
+
+
+def step_times(rig: Rig, seconds: float) -> list[float]:
+    """When the v1 wheel states change, looking every 5 ms."""
+    out, last = [], None
+    for i in range(round(seconds / 0.005)):
+        rig.run(0.005)
+        w = (rig.var("WL"), rig.var("WR"))
+        if w != last:
+            out.append(i * 0.005)
+            last = w
+    return out
+
+
+@pytest.mark.parametrize("clk", [100_000, 400_000])
+def test_v1_waits_on_the_timer_not_on_instructions(clk):
+    """The adjustment steps come every 100 ms of TIMER whatever the clock."""
+    rig = Rig(FW1, clk_hz=clk)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d4=NO_ECHO, d5=200)
+    rig.start()
+    rig.sonar(d5=215)
+    t = step_times(rig, 0.75)
+    gaps = [b - a for a, b in zip(t, t[1:])]
+    assert len(gaps) == 7 and all(0.095 <= g <= 0.115 for g in gaps), gaps
+
+
+# ====================================================================== v2
+def drive(rig: Rig, seconds: float, counts_per_50ms: int = 5) -> None:
+    """Both wheels forward (the observer updates per distance travelled, so a
+    robot standing still learns nothing from its side sonar)."""
+    for _ in range(round(seconds / 0.05)):
+        rig.travel(counts_per_50ms, counts_per_50ms)
+        rig.run(0.05)
+
+
+def test_v2_pd_steers_without_accumulating():
+    rig = Rig(FW2)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d5=200)
+    rig.start()
+    drive(rig, 0.5)
+    assert rig.cmds == (SPEED, SPEED) and rig.lcd == "FRWD"
+    rig.sonar(d5=260)                        # 6 cm too far
+    drive(rig, 0.5)
+    vl, vr = rig.cmds
+    assert vl > SPEED > vr and rig.lcd == "ADJI"
+    drive(rig, 4.0)
+    # settled: the observer has D = 260 mm and no angle (the encoders say
+    # straight), so U = 0.1229 x 960 = 118, half = 32 x 118 / 1024 = 3.7 -> 4
+    assert abs(rig.var("D16") - 260 * 16) < 16 and abs(rig.var("P16")) < 16
+    assert rig.cmds == (SPEED + 4, SPEED - 4)
+    drive(rig, 2.0)
+    assert rig.cmds == (SPEED + 4, SPEED - 4), "a proportional law: nothing builds up over time"
+    rig.sonar(d5=140)                        # 6 cm too close
+    drive(rig, 4.0)
+    assert rig.cmds == (SPEED - 4, SPEED + 4) and rig.lcd == "ADJO"
+
+
+def test_v2_left_wall_is_the_mirror_image():
+    rig = Rig(FW2, LEFT)
+    rig.sonar(d0=200, d2=NO_ECHO, d3=NO_ECHO)
+    rig.start()
+    drive(rig, 0.5)
+    rig.sonar(d0=260)
+    drive(rig, 4.0)
+    vl, vr = rig.cmds
+    assert vr - vl in (6, 8) and vl + vr == 2 * SPEED and rig.lcd == "ADJI"
+
+
+def test_v2_angle_comes_from_the_encoders():
+    """Turning away from the wall by dh counts raises the angle estimate by
+    16 dh (P16) and the side distance estimate by 10 dh / 16 mm (the sonar
+    is 76 mm ahead of the axle); the PD then steers back."""
+    rig = Rig(FW2)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d5=200)
+    rig.start()
+    rig.run(0.3)
+    p0, d0 = rig.var("P16"), rig.var("D16")
+    rig.travel(0, 10)                        # the right (wall-side) wheel 10 counts ahead
+    rig.run(0.05)
+    assert rig.var("P16") - p0 == 160
+    assert rig.var("D16") - d0 == 100 + round(10 * 581 * 160 / 65536)
+    vl, vr = rig.cmds
+    assert vl > vr                           # heading away: turn back toward the wall
+
+
+def test_v2_inside_turn_ends_on_the_predicted_heading():
+    rig = Rig(FW2)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d5=200)
+    rig.start()
+    rig.run(0.3)
+    rig.sonar(d3=310)                        # ItThr = 270 + speed = 302 mm
+    rig.run(0.3)
+    assert rig.cmds == (SPEED, SPEED)
+    rig.sonar(d3=290)
+    rig.run(0.05)
+    assert rig.lcd == "ITRN" and rig.cmds == (0, SPEED)
+    rig.board.lvel, rig.board.rvel = 0, SPEED    # the wheels as they turn
+    # the far wheel will speed up at 300 mm/s^2 once released: 32^2 x 821 / 65536 = 12.8
+    # counts more of turn, so the turn is ended at 183 - 13 = 170 counts
+    rig.travel(0, 169)
+    rig.run(0.05)
+    assert rig.lcd == "ITRN" and rig.cmds == (0, SPEED)
+    assert rig.board.gled == 0b0111_1111
+    rig.travel(0, 1)
+    rig.run(0.05)
+    assert rig.cmds == (SPEED, SPEED)        # Settle: both wheels at the speed ...
+    rig.sonar(d3=NO_ECHO)
+    rig.run(0.3)
+    assert rig.lcd == "ITRN"                 # ... until they really are level
+    rig.board.lvel = SPEED
+    rig.run(0.3)
+    assert rig.lcd != "ITRN"
+    assert rig.var("P16") == 16 * 170 - 2925   # the angle, now to the new wall
+
+
+def _v2_losing_the_wall(rig: Rig) -> None:
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d5=200)
+    rig.start()
+    for _ in range(5):
+        rig.travel(10, 10)
+        rig.run(0.1)
+    rig.sonar(d5=NO_ECHO)                    # the wall ends
+    rig.run(0.05)
+    assert rig.var("Lost") == 1
+    rig.travel(7, 7)                         # ds = 14 < OcX = 30: not yet
+    rig.run(0.05)
+    assert rig.lcd == "FRWD"
+    rig.travel(8, 8)                         # ds = 30: an outside turn
+    rig.run(0.05)
+    assert rig.lcd == "ADJI"
+    assert rig.cmds == (SPEED * 90 // 64, SPEED * 38 // 64)   # arc: F = 1.4 x, W = 0.6 x speed
+
+
+def test_v2_outside_turn_round_a_corner():
+    rig = Rig(FW2)
+    _v2_losing_the_wall(rig)
+    rig.board.lvel, rig.board.rvel = SPEED * 90 // 64, SPEED * 38 // 64    # the wheels in the arc
+    rig.travel(30, 0)                        # 30 counts of turn toward the wall
+    rig.run(0.05)
+    rig.sonar(d5=240)                        # the new wall shows up (beyond 20 degrees)
+    rig.travel(20, 0)
+    rig.run(0.2)
+    assert rig.var("Seen") == 1 and rig.lcd == "ADJI"
+    # the arc ends when the turn so far plus what the wheels add while they
+    # level out (dv = 26: 26^2 x 287 / 65536 = 3 counts) reaches 183 counts
+    rig.travel(179 - 50, 0)
+    rig.run(0.05)
+    assert rig.cmds == (45, 19)
+    rig.travel(1, 0)
+    rig.run(0.05)
+    assert rig.cmds == (SPEED, SPEED)        # Settle, until the wheels are level
+    rig.board.lvel = rig.board.rvel = SPEED
+    rig.run(0.3)
+    assert rig.var("P16") == 2925 - 16 * 180  # the angle to the new wall
+    assert rig.var("Fresh") == 0 and rig.var("D16") == 240 * 16   # re-seeded from the next echo
+    assert rig.lcd == "ADJI"                 # 4 cm too far: steering in
+
+
+def test_v2_doorway_backs_out_of_the_arc():
+    rig = Rig(FW2)
+    _v2_losing_the_wall(rig)
+    rig.travel(133, 0)                       # 65 degrees round and still no echo
+    rig.run(0.05)
+    assert rig.lcd == "ADJO"
+    assert rig.cmds == (-(SPEED * 90 // 64), -(SPEED * 38 // 64))   # the arc in reverse
+    rig.travel(-100, 0)
+    rig.run(0.05)
+    assert rig.cmds[0] < 0
+    rig.travel(-34, 0)                       # back within RevEnd of the old heading
+    rig.run(0.05)
+    assert rig.cmds[0] >= 0 and rig.cmds[1] >= 0
+    assert rig.var("Fresh") == 1             # straight on until a wall turns up
+    rig.travel(300, 300)
+    rig.run(0.5)
+    assert abs(rig.cmds[0] - rig.cmds[1]) <= 2, "no search curve inside a doorway"
+
+
+def test_v2_fresh_readings_by_change_or_timer_age():
+    """An unchanged DIST value is a new reading again after StaleT TIMER ticks
+    (the ideal sonar repeats values exactly)."""
+    rig = Rig(FW2)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d5=200)
+    rig.start()
+    rig.run(0.05)
+    rig.sonar(d3=600)
+    rig.run(0.05)
+    assert rig.var("Fhat") == 600
+    rig.travel(100, 100)                     # 200 ds of travel: Fhat moves on with it
+    rig.run(0.02)
+    assert rig.var("Fhat") == 400
+    rig.run(0.3)                             # the same 600 again, now stale: fused again
+    assert rig.var("Fhat") == 600
+
+
+def test_v2_shows_travel_on_the_green_leds():
+    rig = Rig(FW2)
+    rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d5=200)
+    rig.start()
+    seen = set()
+    for _ in range(16):
+        rig.travel(8, 8)
+        rig.run(0.05)
+        seen.add(rig.board.gled)
+    assert seen == {1 << i for i in range(8)}
+
+
+# ====================================================================== end to end
+def _course(tmp_path: Path, name: str, points, runs) -> Path:
+    lines = [f'name = "{name}"', "time_limit_s = 200", "[[walls]]", 'id = "W"',
+             f"points_cm = {points}"]
+    for r in runs:
+        lines += ["[[runs]]", f'name = "{r[0]}"', f'side = "{r[1]}"', 'follow = "W"',
+                  f"start = {{ x_cm = {r[2]}, y_cm = {r[3]}, heading_deg = {r[4]} }}",
+                  f"switches = {r[5]:#06x}"]
+    p = tmp_path / f"{name}.toml"
+    p.write_text("\n".join(lines) + "\n")
+    return p
+
+
+def _cosim(tmp_path: Path, fw: Path, course, run: str, preset: str | None = None,
+           clk_hz: int = 100_000, seed: int = 1) -> dict:
+    from tb.cosim_core import CosimSession
+    from tb.iss_engine import run_session_iss
+    words = list(assemble_file(fw).words)
+    s = CosimSession(course, run, firmware=fw.name, sonar_preset=preset, seed=seed, clk_hz=clk_hz,
+                     out_dir=tmp_path / f"{fw.stem}-{run}-{preset}-{clk_hz}".replace(" ", "_"),
+                     progress=False)
+    return run_session_iss(s, words)
+
+
+@pytest.fixture(scope="module")
+def corner_course(tmp_path_factory) -> Path:
+    """Three 122 cm sections: the right run sees an outside then an inside
+    corner, the left run (the other face) an inside then an outside one."""
+    d = tmp_path_factory.mktemp("courses")
+    return _course(d, "corners", [[0, 0], [122, 0], [122, -122], [244, -122]],
+                   [("Right", "right", 15, 30, 0, RIGHT), ("Left", "left", 15, -30, 0, LEFT)])
+
+
+@pytest.mark.parametrize("fw", [FW1, FW2], ids=["v1", "v2"])
+@pytest.mark.parametrize("run", ["Right Wall", "Left Wall"])
+def test_e2e_straight_wall(tmp_path, fw, run):
+    r = _cosim(tmp_path, fw, "straight", run)
+    assert r["outcome"] == "finished" and r["collisions"] == 0
+    assert r["completeness_pct"] == 100 and r["accuracy_pct"] == 100
+    assert all(s["max_error_cm"] < 2.0 for s in r["sections"])
+    assert r["time_s"] < 35
+
+
+@pytest.mark.parametrize("preset", ["ideal", "realistic"])
+@pytest.mark.parametrize("run", ["Right", "Left"])
+def test_e2e_v2_corners_accurate(tmp_path, corner_course, run, preset):
+    r = _cosim(tmp_path, FW2, corner_course, run, preset)
+    assert r["outcome"] == "finished" and r["collisions"] == 0
+    assert r["completeness_pct"] == 100 and r["accuracy_pct"] == 100
+    assert r["time_s"] < 45
+
+
+@pytest.mark.parametrize("run", ["Right", "Left"])
+def test_e2e_v1_corners_without_collision(tmp_path, corner_course, run):
+    r = _cosim(tmp_path, FW1, corner_course, run)
+    assert r["outcome"] == "finished" and r["collisions"] == 0 and r["completeness_pct"] == 100
+
+
+def test_e2e_v2_does_not_depend_on_the_clock(tmp_path, corner_course):
+    """No instruction-counted delays: at four times the clock the path is
+    essentially the same (only the loop's latency changes)."""
+    a = _cosim(tmp_path, FW2, corner_course, "Right", "realistic", clk_hz=100_000)
+    b = _cosim(tmp_path, FW2, corner_course, "Right", "realistic", clk_hz=400_000)
+    assert b["outcome"] == "finished" and b["accuracy_pct"] == 100
+    assert abs(a["time_s"] - b["time_s"]) < 1.0
+    for sa, sb in zip(a["sections"], b["sections"]):
+        assert abs(sa["mean_cm"] - sb["mean_cm"]) < 1.0
+
+
+def test_e2e_test_firmware_straight(tmp_path):
+    r = _cosim(tmp_path, ROOT / "firmware/test/straight.asm", "straight", "Right Wall", "ideal")
+    assert r["outcome"] == "finished" and r["accuracy_pct"] == 100
+    assert r["end"]["heading_deg"] == 0.0 and abs(r["end"]["y_cm"] - 30.0) < 1e-6
+
+
+def test_e2e_test_firmware_turn90(tmp_path):
+    r = _cosim(tmp_path, ROOT / "firmware/test/turn90.asm", "straight", "Right Wall", "ideal")
+    # 183 counts = 90.0 degrees, plus the right wheel's run-on while it stops
+    # from 126 mm/s at 750 mm/s^2: 10.6 mm / 240 mm = 2.5 degrees
+    assert r["outcome"] == "stalled" and r["collisions"] == 0
+    assert 91.5 < r["end"]["heading_deg"] < 93.5
+    # a pivot about the left wheel: the centre ends 12 cm ahead and 12 cm to the left
+    assert math.hypot(r["end"]["x_cm"] - 27.0, r["end"]["y_cm"] - 42.0) < 1.0
+
+
+def test_e2e_test_firmware_into_a_wall(tmp_path):
+    c = _course(tmp_path, "wall_ahead", [[100, -50], [100, 50]], [("Ahead", "right", 0, 0, 0, 0)])
+    r = _cosim(tmp_path, ROOT / "firmware/test/into_wall.asm", c, "Ahead")
+    assert r["outcome"] == "collision" and r["collisions"] == 1
+    # the front face (16 cm ahead of the axle) meets the wall at x = 100 cm
+    assert abs(r["end"]["x_cm"] - 84.0) < 1.0
