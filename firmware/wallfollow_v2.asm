@@ -147,7 +147,14 @@ Ctl:        LOAD    Fresh           ; no wall seen since the last corner for
             SUB     FreshAt         ; (after a corner sharper or gentler
             SUB     SrchX           ; than 90 degrees)
             JNEG    CtlPD
-            LOAD    USearch
+            LOAD    P16             ; at most SearchMax of it, then straight on
+            SUB     P16s
+            ADD     SearchMax
+            JPOS    CtlSrch
+            LOADI   0
+            STORE   U
+            JUMP    CtlV
+CtlSrch:    LOAD    USearch
             STORE   U
             JUMP    CtlV
 CtlPD:      LOAD    D16
@@ -233,7 +240,8 @@ ITloop:     CALL    Odo
 ; corner (W = speed x ArcW/64, F = speed x ArcF/64) until the predicted
 ; heading change reaches 90 degrees toward the wall.  Round a real corner the
 ; side sonar sees the new wall again before GapTh (it does from about 55
-; degrees on, in either sonar preset); if it has not, this is a doorway, not a
+; degrees on, in either sonar preset; 62 for a 100-degree corner); if it has
+; not, this is a doorway, not a
 ; corner: the arc is driven back in reverse to where it began, and the robot
 ; goes straight on (heading held by the encoders) until a wall turns up again.
 OTurn:      LOADI   L_ADJI
@@ -351,6 +359,8 @@ Reseed:     LOADI   1
             STORE   Fresh
             LOAD    Trav
             STORE   FreshAt
+            LOAD    P16
+            STORE   P16s
             LOAD    SearchX
             STORE   SrchX
             LOADI   0
@@ -792,7 +802,7 @@ SonarsL:    DW      &B00001101      ; sonars 0, 2, 3
 Far:        DW      &H7FFF
 ItBase:     DW      270             ; inside turn when the wall ahead is ItBase + speed mm near
 Tgt16:      DW      3200            ; 200 mm x 16
-Ke:         DW      8054            ; U per e16 = 0.1229 (x 65536)
+Ke:         DW      16000           ; U per e16 = 0.2441 (x 65536)
 Kp:         DW      27683           ; U per P16 = 0.4224 (x 65536)
 EMax:       DW      1600            ; e clamped to +-100 mm
 PMax:       DW      2000            ; angle clamped to +-61 degrees
@@ -806,6 +816,7 @@ AcqN0:      DW      6               ; updates with G1a, G2a after a corner
 SearchX:    DW      100             ; travel without a wall before the search curve
 DoorX:      DW      800             ; (after backing out of a doorway)
 USearch:    DW      400             ; its U (radius about 30 cm)
+SearchMax:  DW      1463            ; and its largest turn: 45 degrees (P16)
 Gate:       DW      1600            ; innovation gate, 100 mm x 16
 NuMax:      DW      800             ; innovation clamp, 50 mm x 16
 AccMax:     DW      32
@@ -824,7 +835,7 @@ OcX:        DW      30              ; travel without an echo before an outside t
 ArcW:       DW      38              ; arc round an outside corner: W = 0.6 speed,
 ArcF:       DW      90              ; F = 1.4 speed (radius 30 cm)
 SeenTh:     DW      41              ; 20 degrees (dh counts): echoes from the old wall's end do not count
-GapTh:      DW      132             ; 65 degrees: no echo by then -> a doorway
+GapTh:      DW      163             ; 80 degrees: no echo by then -> a doorway
 ArcStop:    DW      185             ; an echo nearer than this in an arc ends it (mm)
 RevEnd:     DW      4               ; backing out ends this near the start heading (dh counts)
 C10:        DW      10
@@ -861,6 +872,7 @@ P16:        DW      0
 Fhat:       DW      0
 Fresh:      DW      0
 FreshAt:    DW      0
+P16s:       DW      0
 SrchX:      DW      0
 AcqN:       DW      0
 Ga:         DW      0

@@ -294,6 +294,23 @@ def drive(rig: Rig, seconds: float, counts_per_50ms: int = 5) -> None:
         rig.run(0.05)
 
 
+def mhir(p: int) -> int:
+    """The firmware's MHIr: a product / 65536, rounded (LO bit 15 rounds up)."""
+    return (p >> 16) + (1 if p & 0x8000 else 0)
+
+
+def v2_law(rig: Rig) -> tuple[int, int]:
+    """The PD law of wallfollow_v2 (Ctl) in Python, on the firmware's own state:
+    U = Ke e16 + Kp P16 (clamped), half = speed x U / 1024, W = speed - half."""
+    v = rig.var
+    clamp = lambda x, m: max(-m, min(m, x))     # noqa: E731
+    u = mhir(clamp(v("D16") - 3200, v("EMax")) * v("Ke")) + mhir(clamp(v("P16"), v("PMax")) * v("Kp"))
+    u = clamp(u, v("UMax"))
+    half = mhir(SPEED * 64 * u)
+    w, f = max(0, min(127, SPEED - half)), max(0, min(127, SPEED + half))
+    return (f, w) if rig.board.switches & 0x400 == 0 else (w, f)
+
+
 def test_v2_pd_steers_without_accumulating():
     rig = Rig(FW2)
     rig.sonar(d2=NO_ECHO, d3=NO_ECHO, d5=200)
@@ -303,17 +320,18 @@ def test_v2_pd_steers_without_accumulating():
     rig.sonar(d5=260)                        # 6 cm too far
     drive(rig, 0.5)
     vl, vr = rig.cmds
-    assert vl > SPEED > vr and rig.lcd == "ADJI"
+    assert vl > SPEED > vr and rig.lcd == "ADJI" and rig.cmds == v2_law(rig)
     drive(rig, 4.0)
-    # settled: the observer has D = 260 mm and no angle (the encoders say
-    # straight), so U = 0.1229 x 960 = 118, half = 32 x 118 / 1024 = 3.7 -> 4
+    # settled: the observer has D = 260 mm and no angle (the encoders say straight)
     assert abs(rig.var("D16") - 260 * 16) < 16 and abs(rig.var("P16")) < 16
-    assert rig.cmds == (SPEED + 4, SPEED - 4)
-    drive(rig, 2.0)
-    assert rig.cmds == (SPEED + 4, SPEED - 4), "a proportional law: nothing builds up over time"
+    settled = rig.cmds
+    assert settled == v2_law(rig) and settled[0] - settled[1] in (14, 16)   # 2 x (0.2441 x 960 x 32 / 1024)
+    for _ in range(10):                      # a proportional law: nothing builds up over time
+        drive(rig, 0.2)
+        assert rig.cmds == v2_law(rig) and abs(rig.cmds[0] - settled[0]) <= 1
     rig.sonar(d5=140)                        # 6 cm too close
     drive(rig, 4.0)
-    assert rig.cmds == (SPEED - 4, SPEED + 4) and rig.lcd == "ADJO"
+    assert rig.cmds == v2_law(rig) and rig.cmds[1] - rig.cmds[0] in (14, 16) and rig.lcd == "ADJO"
 
 
 def test_v2_left_wall_is_the_mirror_image():
@@ -324,7 +342,8 @@ def test_v2_left_wall_is_the_mirror_image():
     rig.sonar(d0=260)
     drive(rig, 4.0)
     vl, vr = rig.cmds
-    assert vr - vl in (6, 8) and vl + vr == 2 * SPEED and rig.lcd == "ADJI"
+    assert (vl, vr) == v2_law(rig) and vr - vl in (14, 16) and vl + vr == 2 * SPEED
+    assert rig.lcd == "ADJI"
 
 
 def test_v2_angle_comes_from_the_encoders():
@@ -420,14 +439,17 @@ def test_v2_outside_turn_round_a_corner():
 def test_v2_doorway_backs_out_of_the_arc():
     rig = Rig(FW2)
     _v2_losing_the_wall(rig)
-    rig.travel(133, 0)                       # 65 degrees round and still no echo
+    rig.travel(150, 0)                       # 74 degrees round, no echo: still an arc
+    rig.run(0.05)
+    assert rig.lcd == "ADJI"
+    rig.travel(14, 0)                        # 80 degrees round and still no echo
     rig.run(0.05)
     assert rig.lcd == "ADJO"
     assert rig.cmds == (-(SPEED * 90 // 64), -(SPEED * 38 // 64))   # the arc in reverse
-    rig.travel(-100, 0)
+    rig.travel(-130, 0)
     rig.run(0.05)
     assert rig.cmds[0] < 0
-    rig.travel(-34, 0)                       # back within RevEnd of the old heading
+    rig.travel(-31, 0)                       # back within RevEnd of the old heading
     rig.run(0.05)
     assert rig.cmds[0] >= 0 and rig.cmds[1] >= 0
     assert rig.var("Fresh") == 1             # straight on until a wall turns up
