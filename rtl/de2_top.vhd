@@ -6,9 +6,9 @@ use ieee.std_logic_1164.all;
 
 entity de2_top is
   generic (
-    CLK_HZ        : positive := 100_000;  -- the system clock (12.5 MHz on the lab's DE2)
-    MEM_INIT_FILE : string   := "";       -- SCOMP's memory image (Quartus .mif)
-    LCD_FAST_SIM  : boolean  := false     -- the LCD controller's simulation shortcut
+    CLK_HZ           : positive := 100_000;  -- the system clock (12.5 MHz on the lab's DE2)
+    MEM_INIT_FILE    : string   := "";       -- SCOMP's memory image (Quartus .mif)
+    LCD_FAST_SIM     : boolean  := false     -- the LCD controller's simulation shortcut
   );
   port (
     clk_i      : in  std_logic;
@@ -74,11 +74,8 @@ architecture rtl of de2_top is
   signal cs_dist                                                             : std_logic_vector(7 downto 0);
 
   signal timer_count                 : std_logic_vector(15 downto 0);
-  signal timer_read                  : std_logic;
   signal regs_rdata, robot_rdata     : std_logic_vector(15 downto 0);
   signal regs_rvalid, robot_rvalid   : std_logic;
-  signal read_valid                  : std_logic;
-  signal read_data                   : std_logic_vector(15 downto 0);
 begin
   rstn_o <= rstn;
 
@@ -100,12 +97,30 @@ begin
       dbg_data_o => dbg_data_o
     );
 
-  -- IO_DATA: the weak pull-down (an unanswered IN reads 0) and the devices' one read driver
-  io_data    <= (others => 'L');
-  timer_read <= cs_timer and not io_write;
-  read_valid <= regs_rvalid or robot_rvalid or timer_read;
-  read_data  <= regs_rdata or robot_rdata or (timer_count and (15 downto 0 => timer_read));
-  io_data    <= read_data when read_valid = '1' else (others => 'Z');
+  -- IO_DATA: the board's one read driver, which is also the bus's weak pull-down: the
+  -- word of the device answering an IN, otherwise 'L' (an unanswered IN reads 0, and
+  -- SCOMP's OUT drive wins). One process and one driver besides SCOMP's, and only the
+  -- bits that change are assigned: GHDL resolves each assigned bit over every driver.
+  read_driver : process (regs_rvalid, regs_rdata, robot_rvalid, robot_rdata, cs_timer, io_write, timer_count)
+    variable word_v : std_logic_vector(15 downto 0);
+    variable bus_v  : std_logic_vector(15 downto 0) := (others => 'U');  -- what is driven ('U': all at start)
+  begin
+    if regs_rvalid = '1' then
+      word_v := regs_rdata;
+    elsif robot_rvalid = '1' then
+      word_v := robot_rdata;
+    elsif cs_timer = '1' and io_write = '0' then
+      word_v := timer_count;
+    else
+      word_v := (others => 'L');
+    end if;
+    for i in word_v'range loop
+      if word_v(i) /= bus_v(i) then
+        io_data(i) <= word_v(i);
+      end if;
+    end loop;
+    bus_v := word_v;
+  end process read_driver;
 
   decoder : entity work.io_decoder
     port map (

@@ -2,7 +2,6 @@
 -- map (docs/io-map.md), each high only during IO_CYCLE; none for an unmapped address.
 library ieee;
 use ieee.std_logic_1164.all;
-use ieee.numeric_std.all;
 
 entity io_decoder is
   port (
@@ -52,6 +51,22 @@ architecture rtl of io_decoder is
   constant SONAREN_c   : natural := 16#B2#;
 
   constant NONE_c : natural := 256;   -- no select is on
+
+  -- the address as a number, NONE_c while it holds a metavalue ('L'/'H' read as 0/1,
+  -- as numeric_std does); a loop over the bits: numeric_std's is_x and to_integer
+  -- cost several times more in GHDL, at every strobe edge
+  function address(v : std_logic_vector(7 downto 0)) return natural is
+    variable n_v : natural range 0 to 255 := 0;
+  begin
+    for i in v'range loop
+      case v(i) is
+        when '0' | 'L' => n_v := 2 * n_v;
+        when '1' | 'H' => n_v := 2 * n_v + 1;
+        when others    => return NONE_c;
+      end case;
+    end loop;
+    return n_v;
+  end function address;
 begin
   -- One process for every select. It runs only when the address or the strobe changes
   -- and assigns only the select that goes off and the one that goes on.
@@ -86,8 +101,8 @@ begin
     end procedure drive;
   begin
     new_v := NONE_c;
-    if io_cycle_i = '1' and not is_x(io_addr_i) then
-      new_v := to_integer(unsigned(io_addr_i));
+    if io_cycle_i = '1' then
+      new_v := address(io_addr_i);
     end if;
     if new_v /= on_v then
       drive(on_v, '0');
