@@ -1,6 +1,11 @@
 -- The DE2 board around SCOMP: KEY0 reset, IO decoder, switches, keys, LEDs, eight
 -- 7-segment digits, TIMER, the LCD controller and the AmigoBot's IO registers, on
 -- SCOMP's IO bus with its weak pull-down. Every DE2 pin used is a port.
+-- SIM_EVENT_DRIVEN (simulation only, not synthesizable; tb/hdl/board_sim.vhd sets it):
+-- the devices whose registers change only on an IO strobe or a reset (board_regs,
+-- hex_disp, robot_io) sleep in between instead of waking at every clock edge, and the
+-- read driver leaves the 0 bits of an IN's word at the pull-down's 'L'. SCOMP and every
+-- pin see the same values clock for clock (tests/test_board_event_driven.py).
 library ieee;
 use ieee.std_logic_1164.all;
 
@@ -8,7 +13,8 @@ entity de2_top is
   generic (
     CLK_HZ           : positive := 100_000;  -- the system clock (12.5 MHz on the lab's DE2)
     MEM_INIT_FILE    : string   := "";       -- SCOMP's memory image (Quartus .mif)
-    LCD_FAST_SIM     : boolean  := false     -- the LCD controller's simulation shortcut
+    LCD_FAST_SIM     : boolean  := false;    -- the LCD controller's simulation shortcut
+    SIM_EVENT_DRIVEN : boolean  := false     -- simulation only: devices sleep while idle (see above)
   );
   port (
     clk_i      : in  std_logic;
@@ -101,6 +107,8 @@ begin
   -- word of the device answering an IN, otherwise 'L' (an unanswered IN reads 0, and
   -- SCOMP's OUT drive wins). One process and one driver besides SCOMP's, and only the
   -- bits that change are assigned: GHDL resolves each assigned bit over every driver.
+  -- With SIM_EVENT_DRIVEN a 0 in the answer stays 'L', the pull-down's weak 0, which
+  -- SCOMP reads as 0 (to_x01): an IN then changes only the bus bits that are 1.
   read_driver : process (regs_rvalid, regs_rdata, robot_rvalid, robot_rdata, cs_timer, io_write, timer_count)
     variable word_v : std_logic_vector(15 downto 0);
     variable bus_v  : std_logic_vector(15 downto 0) := (others => 'U');  -- what is driven ('U': all at start)
@@ -115,6 +123,9 @@ begin
       word_v := (others => 'L');
     end if;
     for i in word_v'range loop
+      if SIM_EVENT_DRIVEN and word_v(i) = '0' then
+        word_v(i) := 'L';
+      end if;
       if word_v(i) /= bus_v(i) then
         io_data(i) <= word_v(i);
       end if;
@@ -148,6 +159,7 @@ begin
     );
 
   regs : entity work.board_regs
+    generic map (SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
     port map (
       clk_i         => clk_i,
       rstn_o        => rstn,
@@ -177,6 +189,7 @@ begin
     );
 
   sevenseg : entity work.hex_disp4
+    generic map (SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
     port map (
       clk_i  => clk_i,
       rstn_i => rstn,
@@ -189,6 +202,7 @@ begin
     );
 
   sevenseg2 : entity work.hex_disp4
+    generic map (SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
     port map (
       clk_i  => clk_i,
       rstn_i => rstn,
@@ -218,6 +232,7 @@ begin
     );
 
   robot : entity work.robot_io
+    generic map (SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
     port map (
       clk_i         => clk_i,
       rstn_i        => rstn,

@@ -4,6 +4,9 @@ library ieee;
 use ieee.std_logic_1164.all;
 
 entity hex_disp4 is
+  generic (
+    SIM_EVENT_DRIVEN : boolean := false   -- simulation only: see hex_disp
+  );
   port (
     clk_i  : in  std_logic;
     rstn_i : in  std_logic;                      -- synchronous, active low: all digits "0"
@@ -20,7 +23,7 @@ architecture rtl of hex_disp4 is
   signal segments : std_logic_vector(27 downto 0);
 begin
   digits : entity work.hex_disp
-    generic map (DIGITS => 4)
+    generic map (DIGITS => 4, SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
     port map (clk_i => clk_i, rstn_i => rstn_i, cs_i => cs_i, value_i => data_i, seg_o => segments);
 
   hex0_o <= segments(6 downto 0);

@@ -1,11 +1,17 @@
 -- The AmigoBot's IO registers: wheel encoders (LPOS/RPOS with the LOW-then-HIGH
 -- latch), measured velocities, clamped velocity commands, sonar distances and SONAREN.
 -- The robot side is plain ports the test bench (the plant) writes and reads at its own rate.
+-- SIM_EVENT_DRIVEN (simulation only, not synthesizable): the registers' process sleeps
+-- until a chip select or the reset is active instead of waking at every clock edge; the
+-- same registers at every clock edge (tests/test_board_event_driven.py).
 library ieee;
 use ieee.std_logic_1164.all;
 use ieee.numeric_std.all;
 
 entity robot_io is
+  generic (
+    SIM_EVENT_DRIVEN : boolean := false   -- simulation only: sleep while idle (see above)
+  );
   port (
     clk_i         : in  std_logic;
     rstn_i        : in  std_logic;                      -- synchronous, active low
@@ -74,44 +80,82 @@ architecture rtl of robot_io is
     end if;
     return NO_ECHO_c;
   end function dist_or_off;
+
+  -- the registers' work at a rising clock edge (both processes below do it)
+  procedure registers_edge(signal lvelcmd_s, rvelcmd_s             : out std_logic_vector(15 downto 0);
+                           signal sonaren_s                        : out std_logic_vector(7 downto 0);
+                           signal lpos_high_s, rpos_high_s         : out std_logic_vector(15 downto 0);
+                           signal lpos_valid_s, rpos_valid_s       : out boolean) is
+  begin
+    if rstn_i = '0' then
+      lvelcmd_s    <= (others => '0');
+      rvelcmd_s    <= (others => '0');
+      sonaren_s    <= (others => '0');
+      lpos_valid_s <= false;
+      rpos_valid_s <= false;
+    elsif io_write_i = '1' then
+      if cs_lvelcmd_i = '1' then
+        lvelcmd_s <= clamp127(io_data_i);
+      end if;
+      if cs_rvelcmd_i = '1' then
+        rvelcmd_s <= clamp127(io_data_i);
+      end if;
+      if cs_sonaren_i = '1' then
+        sonaren_s <= to_01(io_data_i(7 downto 0));
+      end if;
+    else
+      if cs_lposlow_i = '1' then
+        lpos_high_s  <= lpos_i(31 downto 16);
+        lpos_valid_s <= true;
+      elsif cs_lposhigh_i = '1' then
+        lpos_valid_s <= false;
+      end if;
+      if cs_rposlow_i = '1' then
+        rpos_high_s  <= rpos_i(31 downto 16);
+        rpos_valid_s <= true;
+      elsif cs_rposhigh_i = '1' then
+        rpos_valid_s <= false;
+      end if;
+    end if;
+  end procedure registers_edge;
 begin
   reading <= not io_write_i;
 
-  registers : process (clk_i)
-  begin
-    if rising_edge(clk_i) then
-      if rstn_i = '0' then
-        lvelcmd          <= (others => '0');
-        rvelcmd          <= (others => '0');
-        sonaren          <= (others => '0');
-        lpos_latch_valid <= false;
-        rpos_latch_valid <= false;
-      elsif io_write_i = '1' then
-        if cs_lvelcmd_i = '1' then
-          lvelcmd <= clamp127(io_data_i);
-        end if;
-        if cs_rvelcmd_i = '1' then
-          rvelcmd <= clamp127(io_data_i);
-        end if;
-        if cs_sonaren_i = '1' then
-          sonaren <= to_01(io_data_i(7 downto 0));
-        end if;
+  clocked : if not SIM_EVENT_DRIVEN generate
+    registers : process (clk_i)
+    begin
+      if rising_edge(clk_i) then
+        registers_edge(lvelcmd, rvelcmd, sonaren, lpos_high_latched, rpos_high_latched,
+                       lpos_latch_valid, rpos_latch_valid);
+      end if;
+    end process registers;
+  end generate clocked;
+
+  -- The same registers, awake only at the clock edges where they may change: while a
+  -- chip select or the reset is active the process waits for the next rising edge;
+  -- otherwise it sleeps until one is, then waits for the next rising edge (or takes this
+  -- one when the enable rose in the very delta of the edge, as a clocked process would).
+  event_driven : if SIM_EVENT_DRIVEN generate
+    registers : process
+      impure function active return boolean is
+      begin
+        return rstn_i = '0' or cs_lvelcmd_i = '1' or cs_rvelcmd_i = '1' or cs_sonaren_i = '1'
+               or cs_lposlow_i = '1' or cs_lposhigh_i = '1' or cs_rposlow_i = '1' or cs_rposhigh_i = '1';
+      end function active;
+    begin
+      if active then
+        wait until rising_edge(clk_i);
       else
-        if cs_lposlow_i = '1' then
-          lpos_high_latched <= lpos_i(31 downto 16);
-          lpos_latch_valid  <= true;
-        elsif cs_lposhigh_i = '1' then
-          lpos_latch_valid <= false;
-        end if;
-        if cs_rposlow_i = '1' then
-          rpos_high_latched <= rpos_i(31 downto 16);
-          rpos_latch_valid  <= true;
-        elsif cs_rposhigh_i = '1' then
-          rpos_latch_valid <= false;
+        wait on rstn_i, cs_lvelcmd_i, cs_rvelcmd_i, cs_sonaren_i, cs_lposlow_i, cs_lposhigh_i,
+                cs_rposlow_i, cs_rposhigh_i until active;
+        if not rising_edge(clk_i) then
+          wait until rising_edge(clk_i);
         end if;
       end if;
-    end if;
-  end process registers;
+      registers_edge(lvelcmd, rvelcmd, sonaren, lpos_high_latched, rpos_high_latched,
+                     lpos_latch_valid, rpos_latch_valid);
+    end process registers;
+  end generate event_driven;
 
   lvelcmd_o <= lvelcmd;
   rvelcmd_o <= rvelcmd;

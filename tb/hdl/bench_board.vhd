@@ -12,7 +12,8 @@ entity bench_board is
   generic (
     CLK_HZ        : positive := 100_000;
     MEM_INIT_FILE : string   := "";
-    SWITCHES      : natural  := 16#0020#
+    SWITCHES      : natural  := 16#0020#;
+    SIM_EVENT_DRIVEN : boolean := true      -- board_sim's default (false: the clocked devices)
   );
 end entity bench_board;
 
@@ -27,7 +28,8 @@ begin
   sw <= std_logic_vector(to_unsigned(SWITCHES, 18));
 
   board : entity work.board_sim
-    generic map (CLK_HZ => CLK_HZ, MEM_INIT_FILE => MEM_INIT_FILE, LCD_FAST_SIM => false)
+    generic map (CLK_HZ => CLK_HZ, MEM_INIT_FILE => MEM_INIT_FILE, LCD_FAST_SIM => false,
+                 SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
     port map (
       key_i => key, sw_i => sw,
       dist0_i => dist_side, dist1_i => dist_side, dist2_i => dist_front, dist3_i => dist_front,

@@ -7,9 +7,10 @@ use ieee.numeric_std.all;
 
 entity board_sim is
   generic (
-    CLK_HZ        : positive := 100_000;
-    MEM_INIT_FILE : string   := "";
-    LCD_FAST_SIM  : boolean  := false
+    CLK_HZ           : positive := 100_000;
+    MEM_INIT_FILE    : string   := "";
+    LCD_FAST_SIM     : boolean  := false;
+    SIM_EVENT_DRIVEN : boolean  := true     -- de2_top's idle devices sleep (the same values, faster)
   );
   port (
     -- DE2 pins
@@ -85,7 +86,8 @@ architecture sim of board_sim is
   signal frames      : natural range 0 to 65535 := 0;
 begin
   board : entity work.de2_top
-    generic map (CLK_HZ => CLK_HZ, MEM_INIT_FILE => MEM_INIT_FILE, LCD_FAST_SIM => LCD_FAST_SIM)
+    generic map (CLK_HZ => CLK_HZ, MEM_INIT_FILE => MEM_INIT_FILE, LCD_FAST_SIM => LCD_FAST_SIM,
+                 SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
     port map (
       clk_i => clk, key_i => key_i, sw_i => sw_i, ledr_o => ledr_o, ledg_o => ledg_o,
       hex0_o => hex0_o, hex1_o => hex1_o, hex2_o => hex2_o, hex3_o => hex3_o,
