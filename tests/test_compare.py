@@ -112,3 +112,18 @@ def test_out_must_be_a_folder(tmp_path):
     f.write_text("x")
     with pytest.raises(UserError, match="not a folder"):
         compare.cli_compare(Namespace(out=str(f), engine="iss"))
+
+
+def test_variant_courses_are_valid_and_deterministic(tmp_path):
+    from robot_model.course import load_course
+    paths = compare.write_variants(tmp_path, [1, 2, 3, 17])
+    for p in paths:
+        c = load_course(p)                   # the loader's checks: start clear of the walls etc.
+        assert [r.name for r in c.runs] == ["Right Wall", "Left Wall"]
+        assert 4 <= len(c.walls[0].points_cm) - 1 <= 6
+    assert compare.variant_course(2) == compare.variant_course(2)
+    assert compare.variant_course(1) != compare.variant_course(2)
+    assert compare.variant_seeds("4") == [1, 2, 3, 4] and compare.variant_seeds("17-19") == [17, 18, 19]
+    assert compare.variant_seeds("") == []
+    with pytest.raises(UserError, match="COMPARE_VARIANTS"):
+        compare.variant_seeds("many")
