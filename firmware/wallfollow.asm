@@ -30,12 +30,14 @@
 ; wall, so the loop could never close; the seed's robot evidently steered
 ; toward the wall, so the signs below are the ones that do:
 ;   w_i -= k1 (R1 - 20),  w_o += k2 (R1 - 20)   (R1 in whole cm, truncated)
-; k1 = k2 = 1 command unit (3.9 mm/s) per cm per 100 ms: at the 32 cm cap the
-; difference grows by 24 units (94 mm/s) every 100 ms, which takes an outside
-; corner in a few steps; within a couple of cm of the band it grows by 2 units
-; per step, small enough not to overshoot the 2 cm band by much at moderate speed.
-; Each wheel is kept within 0..127 (the seed's robot never reversed a wheel).
-;
+; The wheel states w are kept in 1/64 command unit (WL, WR; command = (w+32)>>6).
+; k1 = k2 = 48/64 = 0.75 command units (2.95 mm/s) per cm per 100 ms step.
+; The report does not say how the commands were bounded: here each wheel stays
+; within speed x (1 +- 24/64), so the sharpest turn is an arc of 32 cm radius
+; (about what a robot 20 cm off the wall needs round an outside corner); with
+; only 0..127 the capped error builds up to a pivot and cuts the corner.
+; Both were chosen by sweeping them on courses/demo.toml (docs/firmware.md).
+
 ; Inside turn: begins when the forward reading drops below IT_THR = 31.5 cm /
 ; cos(12 deg) = 32.2 cm (report 3.3.1).  It ends at C1 - C2 = 0.5 pi 24 cm =
 ; 37.7 cm = 181 counts of the spliced encoder word (3.3.3).  The seed used 154
