@@ -102,6 +102,42 @@ def format_table(results: Sequence[dict], title: str | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
+#: The 2011 report's Table 1 (its final demonstration): (completeness %, accuracy %, time s),
+#: expected from lab test runs and actual at the demo. (The report's actual total, 6:15,
+#: is misadded: 1:23 + 5:52 = 7:15, which is what the comparison prints.)
+SEED_TABLE1 = {
+    "Right Wall": {"exp": (100, 100, 75), "act": (100, 100, 83)},
+    "Left Wall": {"exp": (100, 100, 75), "act": (100, 0, 352)},
+}
+
+
+def format_seed_comparison(results: Sequence[dict]) -> str:
+    """Our demo results beside the seed's Table 1 (expected, actual, ours); empty
+    when no result is a demo run the seed reported."""
+    rows = [r for r in results if r.get("course") == "demo" and r.get("run") in SEED_TABLE1]
+    if not rows:
+        return ""
+    w = max(len("Total Time"), *(len(r["run"]) for r in rows)) + 2
+    sub = "  Exp.  Act.  Ours"
+    lines = ["Beside the 2011 report's Table 1 (Exp. and Act. are the seed's; Ours is this run):",
+             f"{'':<{w}}  {'Completeness (%)':<20}{'Accuracy (%)':<20}{'Time (min:sec)'}",
+             f"{'':<{w}}{sub:<20}{sub:<20}{sub}"]
+    tot = [0.0, 0.0, 0.0]
+    for r in rows:
+        seed = SEED_TABLE1[r["run"]]
+        ours = (r.get("completeness_pct") or 0, r.get("accuracy_pct") or 0, r.get("time_s") or 0.0)
+        cells = []
+        for k in range(2):
+            cells.append("".join(f"{v:>5.0f}%" for v in (seed["exp"][k], seed["act"][k], ours[k])) + "  ")
+        times = (seed["exp"][2], seed["act"][2], ours[2])
+        for i, t in enumerate(times):
+            tot[i] += t
+        cells.append("".join(f"{_mmss(t):>6}" for t in times))
+        lines.append(f"{r['run']:<{w}}" + "".join(cells))
+    lines.append(f"{'Total Time':<{w}}{'':<40}" + "".join(f"{_mmss(t):>6}" for t in tot))
+    return "\n".join(lines) + "\n"
+
+
 def cli_sim(args) -> int:
     from robot_model.config import load_robot
     from robot_model.course import load_course
@@ -143,6 +179,9 @@ def cli_sim(args) -> int:
         if args.json:
             print(json.dumps(result), flush=True)
     table = format_table(results)
+    seed = format_seed_comparison(results)
+    if seed:
+        table += "\n" + seed
     print(table, end="", file=sys.stderr if args.json else sys.stdout)
     if not args.json:
         where = out_root / course.safe_name

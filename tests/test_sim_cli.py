@@ -149,3 +149,19 @@ def test_iss_and_rtl_engines_agree(tmp_path):
     ra = json.loads((tmp_path / "iss" / "demo" / "Right_Wall" / "result.json").read_text())
     rb = json.loads((tmp_path / "rtl" / "demo" / "Right_Wall" / "result.json").read_text())
     assert ra["cycles"] == rb["cycles"] and ra["sections"] == rb["sections"]
+
+
+def test_seed_comparison_beside_table1():
+    from tb.sim import format_seed_comparison
+    res = [dict(course="demo", run="Right Wall", completeness_pct=100.0, accuracy_pct=80.0, time_s=56.0),
+           dict(course="demo", run="Left Wall", completeness_pct=60.0, accuracy_pct=20.0, time_s=40.4)]
+    t = format_seed_comparison(res)
+    lines = t.splitlines()
+    right = next(l for l in lines if l.startswith("Right Wall"))
+    left = next(l for l in lines if l.startswith("Left Wall"))
+    total = next(l for l in lines if l.startswith("Total Time"))
+    assert right.split() == ["Right", "Wall", "100%", "100%", "100%", "100%", "100%", "80%", "1:15", "1:23", "0:56"]
+    assert left.split() == ["Left", "Wall", "100%", "100%", "60%", "100%", "0%", "20%", "1:15", "5:52", "0:40"]
+    # the report prints 6:15 for the actual total, but 1:23 + 5:52 = 7:15
+    assert total.split()[-3:] == ["2:30", "7:15", "1:36"]
+    assert format_seed_comparison([dict(course="straight", run="Right Wall")]) == ""
