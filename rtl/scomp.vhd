@@ -55,32 +55,103 @@ architecture rtl of scomp is
     return mem_v;
   end function mem_init;
 
+  -- Conversions between words and bits, by table look-up (word to bits) and loops over
+  -- the bits (bits to word, AND/OR/XOR): numeric_std's to_unsigned, to_integer, to_x01
+  -- and is_x cost several times more in GHDL, and SCOMP converts at every port update
+  -- and IN (callgrind: a 16-bit to_unsigned about 700 instructions, a look-up about 60).
+  type pow2_t is array (0 to 15) of positive;
+  constant POW2_c : pow2_t := (1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096,
+                               8192, 16384, 32768);
+
+  -- the value of a descending bit vector of at most 16 bits, 'L'/'H' read as 0/1 (as
+  -- to_x01 does); -1 when a bit is a metavalue
+  function bits_value(v : std_logic_vector) return integer is
+    variable n_v : natural range 0 to WORD_MAX_c := 0;
+  begin
+    for i in v'range loop
+      case v(i) is
+        when '0' | 'L' => n_v := 2 * n_v;
+        when '1' | 'H' => n_v := 2 * n_v + 1;
+        when others    => return -1;
+      end case;
+    end loop;
+    return n_v;
+  end function bits_value;
+
   -- an address port as an index; 0 while it holds a metavalue (no warning)
   function to_addr(v : std_logic_vector) return addr_t is
+    variable n_v : integer;
   begin
-    if is_x(v) then
+    n_v := bits_value(v);
+    if n_v < 0 then
       return 0;
     end if;
-    return to_integer(unsigned(v));
+    return n_v;
   end function to_addr;
 
-  -- a 16-bit bus as a word; 0 while it holds a metavalue
-  function to_nat16(v : std_logic_vector(15 downto 0)) return word_t is
+  -- the bits of every byte value, for words and addresses as bits by table look-up
+  subtype byte_bits_t is std_logic_vector(7 downto 0);
+  type byte_table_t is array (0 to 255) of byte_bits_t;
+  function byte_table return byte_table_t is
+    variable t_v : byte_table_t;
   begin
-    if is_x(v) then
-      return 0;
-    end if;
-    return to_integer(unsigned(v));
-  end function to_nat16;
+    for n in t_v'range loop
+      t_v(n) := std_logic_vector(to_unsigned(n, 8));
+    end loop;
+    return t_v;
+  end function byte_table;
+  constant BYTES_c : byte_table_t := byte_table;
 
-  function to_word(v : natural) return std_logic_vector is
+  subtype word_bits_t is std_logic_vector(15 downto 0);
+  function to_word(v : word_t) return word_bits_t is
+    variable w_v : word_bits_t;
   begin
-    return std_logic_vector(to_unsigned(v, 16));
+    w_v(15 downto 8) := BYTES_c(v / 256);
+    w_v(7 downto 0)  := BYTES_c(v mod 256);
+    return w_v;
   end function to_word;
 
+  subtype addr_bits_t is std_logic_vector(9 downto 0);
+  function to_addr_bits(v : addr_t) return addr_bits_t is
+    variable a_v : addr_bits_t;
+  begin
+    a_v(9 downto 8) := BYTES_c(v / 256)(1 downto 0);
+    a_v(7 downto 0) := BYTES_c(v mod 256);
+    return a_v;
+  end function to_addr_bits;
+
+  -- bitwise AND / OR / XOR of two words, bit by bit from the top
+  type logic_op_t is (OP_AND, OP_OR, OP_XOR);
+  function logic16(a, b : word_t; op : logic_op_t) return word_t is
+    variable a_v : natural := a;
+    variable b_v : natural := b;
+    variable r_v : natural := 0;
+    variable x_v, y_v : boolean;
+  begin
+    for i in 15 downto 0 loop
+      x_v := a_v >= POW2_c(i);
+      if x_v then
+        a_v := a_v - POW2_c(i);
+      end if;
+      y_v := b_v >= POW2_c(i);
+      if y_v then
+        b_v := b_v - POW2_c(i);
+      end if;
+      case op is
+        when OP_AND => if x_v and y_v then r_v := r_v + POW2_c(i); end if;
+        when OP_OR  => if x_v or y_v then r_v := r_v + POW2_c(i); end if;
+        when OP_XOR => if x_v /= y_v then r_v := r_v + POW2_c(i); end if;
+      end case;
+    end loop;
+    return r_v;
+  end function logic16;
+
   signal mem : mem_t := mem_init;
-  -- the state, for waveforms only (a scalar: measured free in the bench)
-  signal state : state_t := FETCH;
+  -- the state, for waveforms only, as its position in state_t (0 FETCH, 1 DECODE,
+  -- 2 EX_LOAD ... 33 EX_SHIFT3): GHDL's VCD writer skips enumeration signals
+  -- ("state is not handled"). A scalar event every clock: about 5 % of a board
+  -- simulation's instructions (callgrind).
+  signal state : natural range 0 to state_t'pos(state_t'high) := 0;
 
   -- Operands of the LPM stand-ins. They are loaded only in the DECODE clock of
   -- an instruction that uses the unit, so the units stay idle otherwise.
@@ -157,7 +228,7 @@ begin
     begin
       if v /= pc_v then
         pc_v := v;
-        pc_o <= std_logic_vector(to_unsigned(v, 10));
+        pc_o <= to_addr_bits(v);
       end if;
     end procedure set_pc;
 
@@ -218,14 +289,15 @@ begin
     end function imm10;
 
     variable next_pc_v : addr_t;
+    variable in_v      : integer range -1 to WORD_MAX_c;
   begin
     if rising_edge(clk_i) then
       if not started_v then                    -- drive every output once
         started_v := true;
-        pc_o       <= std_logic_vector(to_unsigned(pc_v, 10));
+        pc_o       <= to_addr_bits(pc_v);
         ac_o       <= to_word(ac_v);
         ir_o       <= to_word(ir_v);
-        io_addr_o  <= std_logic_vector(to_unsigned(io_addr_v, 8));
+        io_addr_o  <= BYTES_c(io_addr_v);
         io_data_io <= (others => 'Z');
         io_cycle_o <= '0';
         io_write_o <= '0';
@@ -268,7 +340,7 @@ begin
             end if;
             if (opcode_v = OP_IN_c or opcode_v = OP_OUT_c) and io_addr_v /= operand_v mod 256 then
               io_addr_v := operand_v mod 256;   -- follows IR[7:0] for IN and OUT only
-              io_addr_o <= std_logic_vector(to_unsigned(io_addr_v, 8));
+              io_addr_o <= BYTES_c(io_addr_v);
             end if;
             fetch_o <= '0';
             state_v := DECODE;
@@ -373,13 +445,13 @@ begin
             end if;
             goto_fetch;
           when EX_AND =>
-            set_ac(to_integer(to_unsigned(ac_v, 16) and to_unsigned(mdr_v, 16)));
+            set_ac(logic16(ac_v, mdr_v, OP_AND));
             goto_fetch;
           when EX_OR =>
-            set_ac(to_integer(to_unsigned(ac_v, 16) or to_unsigned(mdr_v, 16)));
+            set_ac(logic16(ac_v, mdr_v, OP_OR));
             goto_fetch;
           when EX_XOR =>
-            set_ac(to_integer(to_unsigned(ac_v, 16) xor to_unsigned(mdr_v, 16)));
+            set_ac(logic16(ac_v, mdr_v, OP_XOR));
             goto_fetch;
           when EX_SHIFT | EX_SHIFT2 =>
             set_ac(to_integer(unsigned(shift_result)));
@@ -416,11 +488,12 @@ begin
             set_pc(next_pc_v);
             goto_fetch;
           when EX_IN =>                          -- the strobe clock: the device drives the bus
-            assert not is_x(to_x01(io_data_io))
+            in_v := bits_value(io_data_io);    -- 'L'/'H' (the pull-down) read as 0/1
+            assert in_v >= 0
               report "scomp: IN from IO address " & integer'image(io_addr_v)
                      & " read a metavalue (bus contention?); AC gets 0"
               severity warning;
-            set_ac(to_nat16(to_x01(io_data_io)));
+            set_ac(maximum(in_v, 0));
             io_cycle_o <= '0';
             goto_fetch;
           when EX_OUT =>                         -- the strobe clock: the device latches
@@ -449,7 +522,7 @@ begin
             goto_fetch;
         end case;
       end if;
-      state <= state_v;
+      state <= state_t'pos(state_v);
     end if;
   end process cpu;
 
