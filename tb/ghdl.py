@@ -115,6 +115,26 @@ def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = Fa
     return folder
 
 
+def _bench_env_wins(runner, env: Mapping[str, str]) -> None:
+    """Make the bench's ``env`` override the caller's environment in the simulator.
+
+    cocotb 2.1's runner copies ``extra_env`` and then updates it with
+    ``os.environ``, so a variable the user set (``DIFF_SEED=7 pytest ...``) beat
+    the value a bench passes for one run (tests/test_rtl_diff.py gives each
+    program its own DIFF_SEED: with DIFF_SEED in the shell every program after
+    the first was checked against the wrong one). Re-apply ``env`` last.
+    """
+    set_env = getattr(runner, "_set_env_test", None)
+    if set_env is None:
+        return
+
+    def set_env_then_bench() -> None:
+        set_env()
+        runner.env.update(env)
+
+    runner._set_env_test = set_env_then_bench
+
+
 def run(
     name: str,
     toplevel: str,
@@ -149,6 +169,7 @@ def run(
         plusargs.append(f"--vcd={Path(vcd).resolve()}")
     if wave_opt is not None:
         plusargs.append(f"--read-wave-opt={Path(wave_opt).resolve()}")
+    # defaults (the caller's environment may override them), then the bench's own variables
     env = {"COCOTB_TRUST_INERTIAL_WRITES": "1"}
     if quiet:
         env.setdefault("COCOTB_LOG_LEVEL", "WARNING")
@@ -156,6 +177,7 @@ def run(
     if results_xml is None:
         results_xml = folder / f"{test_module.rsplit('.', 1)[-1]}.{os.getpid()}.results.xml"
     runner = get_runner("ghdl")
+    _bench_env_wins(runner, dict(extra_env or {}))
     return runner.test(
         hdl_toplevel=toplevel,
         hdl_toplevel_lang="vhdl",
