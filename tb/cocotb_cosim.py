@@ -1,52 +1,117 @@
 """cocotb side of the co-simulation (runs inside GHDL; pytest never imports it).
 
-The parent process (:mod:`tb.rtl_engine`) pickles a fresh
-:class:`tb.cosim_core.CosimSession` and names it in ``$SCOMP_COSIM``. This
-coroutine applies the session's board inputs to ``board_sim``'s ports, lets
-GHDL run one plant step on its own (the clock is generated in VHDL, so no
-Python runs per clock or per bus cycle), reads the board's outputs, and hands
-them back to the session, until the session says the run has ended.
+The session (the plant, scoring, outputs) runs in the parent process
+(:mod:`tb.rtl_engine`, which explains the link and why). This coroutine
+connects to it through the Unix socket named in ``$SCOMP_COSIM``, applies the
+inputs it sends to ``board_sim``'s ports, lets GHDL run one plant step on its
+own (the clock is generated in VHDL, so no Python runs per clock or per bus
+cycle), sends back the board's outputs, and so on until the parent says the
+run has ended.
+
+Python's share of each 5 ms step is what keeps GHDL waiting, so each step is
+a raw GPI timed callback (:class:`_PlantSteps`, one trigger for the whole
+run: an ``await Timer`` per step resumes the coroutine through cocotb's
+scheduler, measured 10-40 us a step against 0-5 us), the ports are read and
+written through cocotb's raw GPI handles (``handle._handle``: a
+``.value`` read builds a LogicArray and a write re-checks the range, 2-3 us
+each; the raw calls are what those do underneath, with the same write action
+as ``COCOTB_TRUST_INERTIAL_WRITES=1``), an input port is written only when its
+value changes, and the display is decoded and sent only when one of its pins
+changed since the last sample (the session records a view only when it
+changes, so not sending an unchanged one is the same).
 """
 from __future__ import annotations
 
 import json
 import os
-import pickle
-import sys
+import socket
 import time
-from pathlib import Path
 
 import cocotb
-from cocotb.triggers import Timer
-from cocotb.utils import get_sim_time
+from cocotb import simulator
+from cocotb.triggers import GPITrigger, Timer
+from cocotb.utils import get_sim_steps, get_sim_time
 
-from tb.cosim_core import BoardOutputs
+from tb.rtl_engine import END, END_INFO, FROM_SIM, OUTPUTS, TO_SIM, VIEW, VIEW_LEN, recv_exact
 
-_INPUT_PORTS = ("lpos_i", "rpos_i", "lvel_i", "rvel_i")
+#: cocotb's write action for a plain (inertial) deposit, as ``handle.value = v`` uses it
+_DEPOSIT = 0
+
+#: the input ports in the order of rtl_engine.TO_SIM (after its "ended" flag)
+_INPUT_PORTS = tuple(f"dist{i}_i" for i in range(8)) + ("lpos_i", "rpos_i", "lvel_i", "rvel_i", "key_i", "sw_i")
+#: the ports read_view() reads
+_VIEW_PORTS = tuple(f"hex{i}_o" for i in range(8)) + ("lcd_line1_o", "lcd_line2_o", "ledr_o", "ledg_o")
 
 
-class _PortWriter:
-    """Writes a port only when its value changes (each write is a VPI call)."""
+class _Inputs:
+    """The board's input ports, each written only when its value changes."""
 
     def __init__(self, dut) -> None:
+        self.handles = [getattr(dut, n)._handle for n in _INPUT_PORTS]
+        self.last: list[int | None] = [None] * len(_INPUT_PORTS)
+
+    def apply(self, values) -> None:
+        last = self.last
+        for i, v in enumerate(values):
+            if last[i] != v:
+                self.handles[i].set_signal_val_int(_DEPOSIT, v)
+                last[i] = v
+
+
+class _View:
+    """read_view(dut) when one of its ports changed since the last call, else None."""
+
+    def __init__(self, dut) -> None:
+        from tb.board_view import read_view
+
         self.dut = dut
-        self.last: dict[str, int] = {}
+        self.read_view = read_view
+        self.handles = [getattr(dut, n)._handle for n in _VIEW_PORTS]
+        self.pins: list[str] | None = None
 
-    def put(self, name: str, value: int) -> None:
-        if self.last.get(name) != value:
-            getattr(self.dut, name).value = value
-            self.last[name] = value
+    def changed(self) -> dict | None:
+        pins = [h.get_signal_val_binstr() for h in self.handles]
+        if pins == self.pins:
+            return None
+        self.pins = pins
+        return self.read_view(self.dut)
 
 
-def _apply(w: _PortWriter, inp) -> None:
-    for i, d in enumerate(inp.dist):
-        w.put(f"dist{i}_i", d & 0xFFFF)
-    w.put("lpos_i", inp.lpos & 0xFFFFFFFF)
-    w.put("rpos_i", inp.rpos & 0xFFFFFFFF)
-    w.put("lvel_i", inp.lvel & 0xFFFF)
-    w.put("rvel_i", inp.rvel & 0xFFFF)
-    w.put("key_i", inp.keys & 0xF)
-    w.put("sw_i", inp.switches & 0x3FFFF)
+class _PlantSteps(GPITrigger):
+    """Fires when ``step()`` returns False: until then it is called every
+    ``step_ns`` of simulated time from a raw GPI timed callback, outside the
+    scheduler (as cocotb's own Timer registers its callback). An exception in
+    ``step()`` ends the steps and is raised by :meth:`result`."""
+
+    def __init__(self, step_ns: int, step) -> None:
+        super().__init__()
+        self._sim_steps = get_sim_steps(step_ns, "ns")
+        self._step_fn = step
+        self.error: BaseException | None = None
+
+    def _prime(self) -> None:
+        self._cbhdl = simulator.register_timed_callback(self._sim_steps, self._tick)
+
+    def _tick(self) -> None:
+        try:
+            more = self._step_fn()
+        except BaseException as e:      # raised in the coroutine by result()
+            self.error = e
+            more = False
+        if more:
+            self._cbhdl = simulator.register_timed_callback(self._sim_steps, self._tick)
+        else:
+            self._cbhdl = None
+            self._react()
+
+    def _unprime(self) -> None:
+        if self._cbhdl is not None:
+            self._cbhdl.deregister()
+            self._cbhdl = None
+
+    def result(self) -> None:
+        if self.error is not None:
+            raise self.error
 
 
 @cocotb.test()
@@ -61,34 +126,42 @@ async def cosim(dut):
 
 async def _cosim(dut):
     cfg = json.loads(os.environ["SCOMP_COSIM"])
-    with open(cfg["session"], "rb") as fh:
-        session = pickle.load(fh)
-    if cfg.get("tty"):
-        try:
-            sys.stderr = open("/dev/tty", "w", buffering=1)
-        except OSError:
-            pass
-    from tb.board_view import read_view
+    step_ns, view_every = int(cfg["step_ns"]), int(cfg["view_every"])
+    link = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    link.connect(cfg["link"])
+    with link:
+        inputs = _Inputs(dut)
+        view = _View(dut)
+        lvelcmd = dut.lvelcmd_o._handle.get_signal_val_binstr
+        rvelcmd = dut.rvelcmd_o._handle.get_signal_val_binstr
+        sonaren = dut.sonaren_o._handle.get_signal_val_binstr
+        send, to_sim, from_sim = link.sendall, TO_SIM, FROM_SIM
+        wall0 = time.perf_counter()
+        msg = to_sim.unpack(recv_exact(link, to_sim.size))
+        inputs.apply(msg[1:])
+        state = {"step": 0, "wall": 0.0, "sim_ns": 0.0}
 
-    step_ns = int(session.step_ns)
-    writer = _PortWriter(dut)
-    wall0 = time.perf_counter()
-    _apply(writer, session.inputs())
-    lvelcmd, rvelcmd, sonaren = dut.lvelcmd_o, dut.rvelcmd_o, dut.sonaren_o
-    while True:
-        await Timer(step_ns, unit="ns")
-        out = BoardOutputs(
-            lvelcmd=lvelcmd.value.to_signed(),
-            rvelcmd=rvelcmd.value.to_signed(),
-            sonaren=sonaren.value.to_unsigned(),
-            view=read_view(dut) if session.wants_view() else None,
-        )
-        if not session.advance(out):
-            break
-        _apply(writer, session.inputs())
-    sim_ns = get_sim_time("ns")
-    cycles = int(round(sim_ns * 1e-9 * cfg["clk_hz"]))
-    result = session.finish(cycles=cycles, wall_s=time.perf_counter() - wall0, engine="rtl")
-    tmp = Path(cfg["result"] + ".tmp")
-    tmp.write_text(json.dumps(result))
-    tmp.replace(cfg["result"])
+        def step() -> bool:
+            """The end of a plant step: outputs to the session, the next inputs on the board."""
+            n = state["step"]
+            # raw 16-bit words (BoardOutputs takes them; int() refuses a metavalue, as to_signed() did)
+            outputs = (int(lvelcmd(), 2), int(rvelcmd(), 2), int(sonaren(), 2))
+            shown = view.changed() if n % view_every == 0 else None
+            if shown is None:
+                send(from_sim.pack(OUTPUTS, *outputs))
+            else:
+                data = json.dumps(shown).encode()
+                send(from_sim.pack(VIEW, *outputs) + VIEW_LEN.pack(len(data)) + data)
+            state["step"] = n + 1
+            msg = to_sim.unpack(recv_exact(link, to_sim.size))    # sent while GHDL ran this step
+            if msg[0]:                                             # the run ended with this step
+                state["wall"] = time.perf_counter() - wall0
+                state["sim_ns"] = get_sim_time("ns")
+                return False
+            inputs.apply(msg[1:])
+            return True
+
+        steps = _PlantSteps(step_ns, step)
+        await steps
+        steps.result()
+        send(from_sim.pack(END, 0, 0, 0) + END_INFO.pack(state["sim_ns"], state["wall"]))

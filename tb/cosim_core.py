@@ -185,6 +185,7 @@ class CosimSession:
         self._cmd = (0, 0)                           # held over the coming step
         self._sonaren = 0
         self._last_out = BoardOutputs(0, 0, 0)
+        self._awaiting_outputs = False               # step_plant() done, take_outputs() not yet
         self.ended = False
         self.finished = False
 
@@ -247,10 +248,20 @@ class CosimSession:
 
     def inputs(self) -> BoardInputs:
         """The values to apply for the coming step."""
+        inp = self.peek_inputs()
+        self.inputs_applied(inp)
+        return inp
+
+    def peek_inputs(self) -> BoardInputs:
+        """:meth:`inputs` without taking them as applied yet: for an engine that
+        works a step ahead (it calls :meth:`inputs_applied` when they are)."""
         p = self.plant
-        self._keys_now = self.key_bits(self.t_s)
         return BoardInputs(dist=p.dist, lpos=p.lpos, rpos=p.rpos, lvel=p.lvel & 0xFFFF,
-                           rvel=p.rvel & 0xFFFF, keys=self._keys_now, switches=self.switches)
+                           rvel=p.rvel & 0xFFFF, keys=self.key_bits(self.t_s), switches=self.switches)
+
+    def inputs_applied(self, inp: BoardInputs) -> None:
+        """``inp`` (from :meth:`peek_inputs`) is on the board for the coming step."""
+        self._keys_now = inp.keys
 
     def wants_view(self) -> bool:
         """Whether the engine should sample the display at the end of this step."""
@@ -258,9 +269,23 @@ class CosimSession:
 
     def advance(self, out: BoardOutputs) -> bool:
         """Consume the outputs observed at the end of the step, step the plant
-        over it, record and score.  False once the run has ended."""
+        over it, record and score.  False once the run has ended.
+
+        The same as :meth:`step_plant` then :meth:`take_outputs`."""
+        self.step_plant()
+        return self.take_outputs(out)
+
+    def step_plant(self) -> bool:
+        """The first half of :meth:`advance`: move the plant over the coming step
+        with the commands held (those observed at the end of the previous step)
+        and score it; False when the run ends with this step.  It needs nothing
+        the board does during the step, so an engine may run it while the board
+        simulates the step (:mod:`tb.rtl_engine` does), and then must call
+        :meth:`take_outputs` with the step's outputs before the next one."""
         if self.ended:
             raise RuntimeError("advance() after the run has ended")
+        if self._awaiting_outputs:
+            raise RuntimeError("step_plant() twice without take_outputs()")
         if not self._started:
             self._start()
         t0 = self.t_s
@@ -268,6 +293,21 @@ class CosimSession:
         p.step(self.step_ns, self._cmd[0], self._cmd[1], self._sonaren)
         self.step_index += 1
         self.cycle += self.step_cycles
+        t1 = self.t_s
+        pose = p.pose
+        outcome = self.scorer.update(t0, t1, pose.x_mm / 10, pose.y_mm / 10, pose.theta,
+                                     p.moving, p.collided)
+        self.ended = outcome is not None
+        self._awaiting_outputs = True
+        return not self.ended
+
+    def take_outputs(self, out: BoardOutputs) -> bool:
+        """The second half of :meth:`advance`: the board's outputs observed at the
+        end of the step :meth:`step_plant` moved over (held over the next step);
+        record.  False once the run has ended."""
+        if not self._awaiting_outputs:
+            raise RuntimeError("take_outputs() without step_plant()")
+        self._awaiting_outputs = False
         t1 = self.t_s
         lcmd, rcmd = _s16(out.lvelcmd), _s16(out.rvelcmd)
         self._cmd = (lcmd, rcmd)
@@ -278,10 +318,6 @@ class CosimSession:
             if v != self._last_view:
                 self._views.append((t1, v))
                 self._last_view = v
-        pose = p.pose
-        outcome = self.scorer.update(t0, t1, pose.x_mm / 10, pose.y_mm / 10, pose.theta,
-                                     p.moving, p.collided)
-        self.ended = outcome is not None
         if self.ended or self.step_index % self._traj_every == 0:
             self._record(t1)
         if self.vcd is not None:

@@ -1,44 +1,156 @@
 """Run a co-simulation session on the RTL: the whole DE2 board in GHDL, the plant in Python.
 
-The session is pickled before it starts and re-created inside the simulator
-process by :mod:`tb.cocotb_cosim`, which steps it; the result comes back as
-JSON. GHDL's own output goes to ``ghdl.log`` beside the run's results.
+GHDL (with cocotb, :mod:`tb.cocotb_cosim`) simulates the board; the session,
+with the plant, the scoring and every output file, stays in this process and
+runs in a thread while GHDL runs. The two talk over a Unix socket, one small
+message each way per plant step, and the plant works one step ahead:
+
+* the plant's motion over step ``n`` uses only the commands observed at the end
+  of step ``n - 1`` (the session's zero-order hold), so as soon as those arrive
+  this process moves the plant over step ``n`` (:meth:`CosimSession.step_plant`)
+  and sends the inputs for step ``n + 1``, while GHDL is simulating step ``n``;
+* at the end of step ``n`` the simulator sends the board's outputs and finds the
+  inputs for step ``n + 1`` already waiting; this process then takes the outputs
+  (:meth:`CosimSession.take_outputs`) and moves the plant over step ``n + 1``.
+
+So the plant's Python time overlaps GHDL's instead of adding to it (cocotb keeps
+the GIL while GHDL runs, so a thread in the simulator process could not). The
+calls happen in the order of the plain loop (step_plant, take_outputs, ...),
+so the run is identical to an engine calling :meth:`CosimSession.advance`.
+GHDL's own output goes to ``ghdl.log`` beside the run's results.
 """
 from __future__ import annotations
 
 import json
-import pickle
-import sys
+import re
+import shutil
+import socket
+import struct
+import tempfile
+import threading
 from pathlib import Path
 
 from scomp.errors import UserError
 from tb import ghdl
+from tb.cosim_core import BoardInputs, BoardOutputs
 from tb.run_rtl import BOARD_BUILD, BOARD_TOP, build_board
 
-#: signals dumped with --waves (GHDL --read-wave-opt syntax); the plant has its own VCD.
-WAVE_SIGNALS = """\
-$ version 1.1
-/board_sim/clk
-/board_sim/key_i
-/board_sim/sw_i
-/board_sim/ledr_o
-/board_sim/ledg_o
-/board_sim/hex*_o
-/board_sim/lcd_*
-/board_sim/dist*_i
-/board_sim/lpos_i
-/board_sim/rpos_i
-/board_sim/lvel_i
-/board_sim/rvel_i
-/board_sim/lvelcmd_o
-/board_sim/rvelcmd_o
-/board_sim/sonaren_o
-/board_sim/pc_o
-/board_sim/ac_o
-/board_sim/ir_o
-/board_sim/board/cpu/state
-/board_sim/board/io_*
-"""
+#: signals dumped with --waves (GHDL --read-wave-opt syntax: one full path a line; GHDL
+#: does not expand wildcards in signal names). The board's pins and the plant's ports,
+#: what the LCD shows, the CPU (state, PC, AC, IR, FETCH, halt, reset) and the IO bus.
+#: The plant has its own VCD. The clock itself is left out: it would be two changes
+#: per cycle, most of the file (fetch_o marks every instruction).
+WAVE_SIGNALS = "$ version 1.1\n" + "".join(f"/board_sim/{name}\n" for name in (
+    "key_i", "sw_i", "rstn_o",
+    "pc_o", "ac_o", "ir_o", "fetch_o", "halt_o", "board/cpu/state",
+    "board/io_addr", "board/io_data", "board/io_cycle", "board/io_write",
+    "ledr_o", "ledg_o", *(f"hex{i}_o" for i in range(8)),
+    "lcd_on_o", "lcd_rs_o", "lcd_rw_o", "lcd_en_o", "lcd_data_o", "lcd_line1_o", "lcd_line2_o",
+    *(f"dist{i}_i" for i in range(8)), "lpos_i", "rpos_i", "lvel_i", "rvel_i",
+    "lvelcmd_o", "rvelcmd_o", "sonaren_o"))
+
+# ---------------------------------------------------------------- the link's messages
+#: to the simulator: the run ended with the step just simulated (1) or not (0), then
+#: the inputs for the next step: DIST0..7, LPOS, RPOS, LVEL, RVEL (words), KEYS, SWITCHES
+TO_SIM = struct.Struct("<B8HIIHHBI")
+#: from the simulator, at the end of each step: kind, LVELCMD, RVELCMD (raw 16-bit
+#: words), SONAREN; kind VIEW is followed by a 4-byte length and the view as JSON
+FROM_SIM = struct.Struct("<BHHB")
+OUTPUTS, VIEW, END = 0, 1, 2
+#: after END: the simulated time (ns) and the loop's wall time (s)
+END_INFO = struct.Struct("<dd")
+VIEW_LEN = struct.Struct("<I")
+
+
+def pack_inputs(inp: BoardInputs, ended: bool) -> bytes:
+    d = inp.dist
+    return TO_SIM.pack(1 if ended else 0, *(v & 0xFFFF for v in d), inp.lpos & 0xFFFFFFFF,
+                       inp.rpos & 0xFFFFFFFF, inp.lvel & 0xFFFF, inp.rvel & 0xFFFF,
+                       inp.keys & 0xF, inp.switches & 0x3FFFF)
+
+
+def recv_exact(sock: socket.socket, n: int) -> bytes:
+    """``n`` bytes, or ConnectionError when the other side has gone."""
+    data = sock.recv(n, socket.MSG_WAITALL)
+    while len(data) < n:
+        more = sock.recv(n - len(data), socket.MSG_WAITALL)
+        if not more:
+            raise ConnectionError("the co-simulation link closed")
+        data += more
+    return data
+
+
+class _PlantServer(threading.Thread):
+    """Serves one session to the simulator over the link (see the module docstring)."""
+
+    def __init__(self, session, listener: socket.socket) -> None:
+        super().__init__(name="cosim-plant", daemon=True)
+        self.session = session
+        self.listener = listener
+        self.end: tuple[int, float] | None = None      # the simulator's (sim_ns, wall_s) at the end
+        self.error: BaseException | None = None
+        self.closing = False
+
+    def run(self) -> None:
+        try:
+            conn, _ = self.listener.accept()
+        except OSError as e:            # closed: the simulator never connected
+            if not self.closing:
+                self.error = e
+            return
+        try:
+            with conn:
+                self._serve(conn)
+        except BaseException as e:      # reported by run_session_rtl
+            self.error = e
+
+    def _serve(self, conn: socket.socket) -> None:
+        s = self.session
+        conn.sendall(pack_inputs(s.inputs(), False))
+        running = s.step_plant()                        # the plant over step 0
+        nxt = s.peek_inputs()
+        conn.sendall(pack_inputs(nxt, not running))     # step 1's inputs, or: the run ends with step 0
+        while True:
+            kind, lcmd, rcmd, sonaren = FROM_SIM.unpack(recv_exact(conn, FROM_SIM.size))
+            if kind == END:
+                self.end = END_INFO.unpack(recv_exact(conn, END_INFO.size))
+                return
+            view = None
+            if kind == VIEW:
+                (n,) = VIEW_LEN.unpack(recv_exact(conn, VIEW_LEN.size))
+                view = json.loads(recv_exact(conn, n))
+            s.take_outputs(BoardOutputs(lcmd, rcmd, sonaren, view))
+            if s.ended:
+                continue                                # the simulator sends END next
+            s.inputs_applied(nxt)                       # the simulator is applying them now
+            running = s.step_plant()
+            nxt = s.peek_inputs()
+            conn.sendall(pack_inputs(nxt, not running))
+
+
+_EMPTY_TIME = re.compile(rb"#[0-9]+\n(?=#)")
+
+
+def compact_vcd(path: Path, chunk: int = 1 << 23) -> None:
+    """Drop the time stamps GHDL writes for time steps in which no dumped signal
+    changed (one at every clock edge: half the file at 100 kHz, the clock not
+    being dumped). Rewrites ``path`` in place (through a temporary file)."""
+    tmp = path.with_name(path.name + ".tmp")
+    with open(path, "rb") as src, open(tmp, "wb") as dst:
+        carry = b""
+        while True:
+            block = src.read(chunk)
+            data = carry + block
+            if not block:
+                dst.write(data)                       # the last time stamp stays: the dump's end
+                break
+            cut = data.rfind(b"\n#")                  # the last time stamp waits for what follows it
+            if cut < 0:
+                carry = data
+                continue
+            dst.write(_EMPTY_TIME.sub(b"", data[:cut + 2])[:-1])
+            carry = data[cut + 1:]
+    tmp.replace(path)
 
 
 def run_session_rtl(session, mif_path: Path) -> dict:
@@ -47,17 +159,13 @@ def run_session_rtl(session, mif_path: Path) -> dict:
     out_dir = Path(session.out_dir).resolve()
     session.out_dir = out_dir  # the simulator runs in the build folder
     out_dir.mkdir(parents=True, exist_ok=True)
-    pkl = out_dir / ".session.pkl"
-    result_path = out_dir / ".rtl_result.json"
-    result_path.unlink(missing_ok=True)
-    with open(pkl, "wb") as fh:
-        pickle.dump(session, fh)
-    cfg = {
-        "session": str(pkl),
-        "result": str(result_path),
-        "clk_hz": session.clk_hz,
-        "tty": bool(getattr(session, "progress", False)) and sys.stderr.isatty(),
-    }
+    link_dir = Path(tempfile.mkdtemp(prefix="scomp-cosim-"))   # short: a socket path has ~100 characters
+    link = link_dir / "link"
+    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    listener.bind(str(link))
+    listener.listen(1)
+    server = _PlantServer(session, listener)
+    cfg = {"link": str(link), "step_ns": int(session.step_ns), "view_every": int(session._view_every)}
     vcd = wave_opt = None
     if session.waves:
         vcd = out_dir / "rtl.vcd"
@@ -65,13 +173,17 @@ def run_session_rtl(session, mif_path: Path) -> dict:
         wave_opt.write_text(WAVE_SIGNALS)
     log = out_dir / "ghdl.log"
     limit_s = float(session.time_limit_s) + 60.0
+    server.start()
     try:
         ghdl.run(
             BOARD_BUILD,
             BOARD_TOP,
             "tb.cocotb_cosim",
             parameters={"CLK_HZ": session.clk_hz, "MEM_INIT_FILE": str(Path(mif_path).resolve())},
-            extra_env={"SCOMP_COSIM": json.dumps(cfg), "PYTHONUNBUFFERED": "1"},
+            # no pytest assertion rewriting in the simulator: cocotb applies it to every
+            # module imported by default, which made Python code there about 3 x slower
+            extra_env={"SCOMP_COSIM": json.dumps(cfg), "PYTHONUNBUFFERED": "1",
+                       "COCOTB_REWRITE_ASSERTION_FILES": ""},
             stop_time=f"{int(limit_s * 1000)}ms",
             vcd=vcd,
             wave_opt=wave_opt,
@@ -82,12 +194,23 @@ def run_session_rtl(session, mif_path: Path) -> dict:
     except (RuntimeError, SystemExit):
         pass
     finally:
-        pkl.unlink(missing_ok=True)
+        server.closing = True
+        try:
+            listener.shutdown(socket.SHUT_RDWR)         # wakes a server still waiting to be connected
+        except OSError:
+            pass
+        listener.close()
+        server.join(timeout=60)
+        shutil.rmtree(link_dir, ignore_errors=True)
         if wave_opt is not None:
             wave_opt.unlink(missing_ok=True)
-    if not result_path.exists():
+    if server.error is not None and not isinstance(server.error, (OSError, ConnectionError)):
+        raise server.error                              # the session's own error (a bug, a UserError)
+    if server.end is None or server.is_alive():
         tail = log.read_text(errors="replace").strip().splitlines()[-20:] if log.exists() else []
-        raise UserError(f"the RTL co-simulation ended without a result; see {log}:\n" + "\n".join(tail))
-    result = json.loads(result_path.read_text())
-    result_path.unlink()
-    return result
+        why = f" ({type(server.error).__name__}: {server.error})" if server.error else ""
+        raise UserError(f"the RTL co-simulation ended without a result{why}; see {log}:\n" + "\n".join(tail))
+    if vcd is not None and vcd.exists():
+        compact_vcd(vcd)
+    sim_ns, wall_s = server.end
+    return session.finish(cycles=int(round(sim_ns * 1e-9 * session.clk_hz)), wall_s=wall_s, engine="rtl")
