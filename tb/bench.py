@@ -1,11 +1,15 @@
 """``make bench``: every performance figure, measured side by side in one run.
 
-* ``bare_cycles_per_s``: GHDL alone on the board RTL (``tb/hdl/bench_board.vhd``:
-  board_sim with a VHDL stand-in for the robot, no Python, no VPI) running the
-  default firmware for ``--bare-s`` simulated seconds.
 * ``rtl_cycles_per_s``: the full co-simulation (GHDL + cocotb + the Python
   plant) on the demo course, SCOMP clocks per wall second inside the run loop.
+* ``bare_cycles_per_s``: GHDL alone on the same board RTL doing the same work:
+  ``tb/hdl/bench_board.vhd`` replays the board inputs of every plant step of
+  the demo's runs (recorded from the ISS engine, whose co-simulation is
+  byte-identical to the RTL's), with no Python and no VPI, for the same
+  simulated time.
 * ``harness_efficiency``: their ratio (1.0 = Python costs nothing).
+* ``bare_standin_cycles_per_s``: GHDL alone with bench_board's VHDL stand-in
+  for the robot (``--bare-s`` simulated seconds; not the demo's workload).
 * ``demo_rtf``: simulated seconds per wall second over the demo's runs (inside
   the loop); ``demo_rtf_end_to_end`` also counts process start, build check and
   writing the outputs.
@@ -40,22 +44,74 @@ def _firmware_mif(firmware: Path, out: Path) -> Path:
     return out
 
 
-def bare_board(mif: Path, clk_hz: int, sim_s: float) -> dict:
-    """Time ``ghdl -r bench_board`` for ``sim_s`` simulated seconds (no Python)."""
+def _build_bench() -> Path:
     from tb.run_rtl import board_sources
 
-    folder = ghdl.build("bench_board", BENCH_TOP, board_sources() + ghdl.rtl("tb/bench_board.vhd"), quiet=True)
+    return ghdl.build("bench_board", BENCH_TOP, board_sources() + ghdl.rtl("tb/bench_board.vhd"), quiet=True)
+
+
+def _run_bench(mif: Path, clk_hz: int, sim_s: float, generics: dict[str, object] | None = None) -> float:
+    """Wall seconds of ``ghdl -r bench_board`` for ``sim_s`` simulated seconds."""
+    folder = _build_bench()
     cmd = ["ghdl", "-r", *ghdl.STD_ARGS, "--work=top", BENCH_TOP,
            f"-gMEM_INIT_FILE={mif.resolve()}", f"-gCLK_HZ={clk_hz}",
-           f"--stop-time={int(sim_s * 1000)}ms"]
+           *(f"-g{k}={v}" for k, v in (generics or {}).items()),
+           f"--stop-time={round(sim_s * 1e6)}us"]
     env = dict(os.environ, GHDL_BACKEND=ghdl.backend())
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, cwd=folder, env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         raise RuntimeError(f"bench_board failed:\n{proc.stdout}\n{proc.stderr}")
+    return wall
+
+
+def bare_board(mif: Path, clk_hz: int, sim_s: float) -> dict:
+    """Time ``ghdl -r bench_board`` with its VHDL robot stand-in for ``sim_s`` simulated seconds."""
+    wall = _run_bench(mif, clk_hz, sim_s)
     cycles = sim_s * clk_hz
     return {"bare_cycles_per_s": cycles / wall, "bare_sim_s": sim_s, "bare_wall_s": wall}
+
+
+def record_stimulus(firmware: Path, course: str, run: str, clk_hz: int, out: Path) -> dict:
+    """Run ``course``/``run`` on the ISS engine and write the board inputs of every
+    plant step as bench_board's STIMULUS_FILE (a line when any input changed)."""
+    from scomp.asm import assemble_file
+    from tb.cosim_core import CosimSession
+    from tb.iss_engine import run_session_iss
+
+    words = assemble_file(firmware).words
+    session = CosimSession(course, run, firmware=str(firmware), clk_hz=clk_hz,
+                           out_dir=out.parent / "iss_run", progress=False)
+    lines: list[str] = []
+    last: list[tuple] = [()]
+    inputs = session.inputs
+
+    def recording_inputs():
+        inp = inputs()
+        row = (inp.keys & 0xF, inp.switches & 0x3FFFF, *(d & 0xFFFF for d in inp.dist),
+               (inp.lpos >> 16) & 0xFFFF, inp.lpos & 0xFFFF, (inp.rpos >> 16) & 0xFFFF, inp.rpos & 0xFFFF,
+               inp.lvel & 0xFFFF, inp.rvel & 0xFFFF)
+        if row != last[0]:
+            lines.append(" ".join(map(str, (session.step_index, *row))))
+            last[0] = row
+        return inp
+
+    session.inputs = recording_inputs
+    result = run_session_iss(session, words)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_suffix(".tmp")
+    tmp.write_text("\n".join(lines) + "\n")
+    tmp.replace(out)
+    return {"steps": result["steps"], "step_ns": session.step_ns, "sim_s": result["steps"] * session.step_s,
+            "cycles": result["cycles"]}
+
+
+def bare_replay(mif: Path, stimulus: Path, rec: dict, clk_hz: int) -> dict:
+    """Time bench_board replaying a recorded run (same simulated time as the run)."""
+    wall = _run_bench(mif, clk_hz, rec["sim_s"],
+                      {"STIMULUS_FILE": stimulus.resolve(), "STEP_NS": rec["step_ns"]})
+    return {"cycles": rec["cycles"], "wall_s": wall}
 
 
 def cosim_demo(firmware: Path, clk_hz: int, engine: str, out: Path) -> dict:
@@ -87,21 +143,30 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", default=str(ROOT / "build" / "bench.json"))
     p.add_argument("--clk-hz", type=int, default=100_000)
     p.add_argument("--firmware", default=str(ROOT / "firmware" / "wallfollow.asm"))
-    p.add_argument("--bare-s", type=float, default=30.0, help="simulated seconds of the bare-GHDL run")
+    p.add_argument("--bare-s", type=float, default=30.0, help="simulated seconds of the stand-in bare-GHDL run")
     p.add_argument("--skip-iss-sim", action="store_true", help="do not also time the demo on the ISS engine")
     args = p.parse_args(argv)
 
+    from robot_model.course import load_course
     from scomp.bench_iss import measure
 
-    firmware = Path(args.firmware)
+    firmware = Path(args.firmware).resolve()
     work = ROOT / "build" / "bench"
     mif = _firmware_mif(firmware, work / "firmware.mif")
     print(f"bench: GHDL back end {ghdl.backend()}, CLK_HZ {args.clk_hz}", file=sys.stderr)
 
-    print("bench: bare GHDL board ...", file=sys.stderr)
-    bare = bare_board(mif, args.clk_hz, args.bare_s)
     print("bench: co-simulation of the demo on the RTL ...", file=sys.stderr)
     rtl = cosim_demo(firmware, args.clk_hz, "rtl", work / "sim_rtl")
+    print("bench: bare GHDL board replaying the demo's runs ...", file=sys.stderr)
+    replay_cycles = replay_wall = 0.0
+    for run in load_course("demo").runs:
+        stim = work / f"stimulus_{run.safe_name}.txt"
+        rec = record_stimulus(firmware, "demo", run.name, args.clk_hz, stim)
+        r = bare_replay(mif, stim, rec, args.clk_hz)
+        replay_cycles += r["cycles"]
+        replay_wall += r["wall_s"]
+    print("bench: bare GHDL board with the VHDL robot stand-in ...", file=sys.stderr)
+    bare = bare_board(mif, args.clk_hz, args.bare_s)
     iss_sim = None
     if not args.skip_iss_sim:
         print("bench: co-simulation of the demo on the ISS ...", file=sys.stderr)
@@ -109,23 +174,28 @@ def main(argv: list[str] | None = None) -> int:
     print("bench: ISS alone ...", file=sys.stderr)
     iss = measure(2.0)
 
+    bare_replay_cps = replay_cycles / replay_wall
     result = {
         "clk_hz": args.clk_hz,
         "rtl_cycles_per_s": round(rtl["cycles_per_s"]),
-        "bare_cycles_per_s": round(bare["bare_cycles_per_s"]),
-        "harness_efficiency": round(rtl["cycles_per_s"] / bare["bare_cycles_per_s"], 3),
+        "bare_cycles_per_s": round(bare_replay_cps),
+        "harness_efficiency": round(rtl["cycles_per_s"] / bare_replay_cps, 3),
         "demo_rtf": round(rtl["rtf"], 2),
         "iss_instructions_per_s": round(iss["iss_instructions_per_s"]),
         "demo_rtf_end_to_end": round(rtl["rtf_end_to_end"], 2),
         "demo_sim_s": round(rtl["sim_s"], 2),
         "demo_wall_s": round(rtl["wall_s"], 2),
         "demo_runs": rtl["runs"],
-        "bare_sim_s": bare["bare_sim_s"],
-        "bare_wall_s": round(bare["bare_wall_s"], 2),
+        "bare_replay_sim_s": round(replay_cycles / args.clk_hz, 2),
+        "bare_replay_wall_s": round(replay_wall, 2),
+        "bare_standin_cycles_per_s": round(bare["bare_cycles_per_s"]),
+        "bare_standin_sim_s": bare["bare_sim_s"],
+        "bare_standin_wall_s": round(bare["bare_wall_s"], 2),
         "iss_demo_rtf": round(iss_sim["rtf"], 1) if iss_sim else None,
         "ghdl_backend": ghdl.backend(),
-        "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version()},
-        "firmware": str(firmware.relative_to(ROOT) if firmware.is_absolute() and ROOT in firmware.parents else firmware),
+        "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version(),
+                    "load_avg_1min": round(os.getloadavg()[0], 2)},
+        "firmware": str(firmware.relative_to(ROOT) if ROOT in firmware.parents else firmware),
     }
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
