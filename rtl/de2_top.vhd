@@ -14,7 +14,8 @@ entity de2_top is
     CLK_HZ           : positive := 100_000;  -- the system clock (12.5 MHz on the lab's DE2)
     MEM_INIT_FILE    : string   := "";       -- SCOMP's memory image (Quartus .mif)
     LCD_FAST_SIM     : boolean  := false;    -- the LCD controller's simulation shortcut
-    SIM_EVENT_DRIVEN : boolean  := false     -- simulation only: devices sleep while idle (see above)
+    SIM_EVENT_DRIVEN : boolean  := false;    -- simulation only: devices sleep while idle (see above)
+    WAVE_STATE       : boolean  := true      -- simulation: SCOMP's state signal for waveforms (scomp)
   );
   port (
     clk_i      : in  std_logic;
@@ -86,7 +87,7 @@ begin
   rstn_o <= rstn;
 
   cpu : entity work.scomp
-    generic map (MEM_INIT_FILE => MEM_INIT_FILE)
+    generic map (MEM_INIT_FILE => MEM_INIT_FILE, WAVE_STATE => WAVE_STATE)
     port map (
       clk_i      => clk_i,
       rstn_i     => rstn,

@@ -10,7 +10,10 @@ use work.scomp_pkg.all;
 use work.mif_pkg.all;
 
 entity scomp is
-  generic (MEM_INIT_FILE : string := "");         -- Quartus .mif; "" = all zeros
+  generic (
+    MEM_INIT_FILE : string  := "";     -- Quartus .mif; "" = all zeros
+    WAVE_STATE    : boolean := true    -- simulation: keep the state signal for waveforms
+  );
   port (
     clk_i      : in    std_logic;
     rstn_i     : in    std_logic;                     -- active-low synchronous reset (KEY0)
@@ -150,7 +153,8 @@ architecture rtl of scomp is
   -- the state, for waveforms only, as its position in state_t (0 FETCH, 1 DECODE,
   -- 2 EX_LOAD ... 33 EX_SHIFT3): GHDL's VCD writer skips enumeration signals
   -- ("state is not handled"). A scalar event every clock: about 5 % of a board
-  -- simulation's instructions (callgrind).
+  -- simulation's instructions (callgrind), so WAVE_STATE = false leaves it at 0
+  -- (the co-simulation does when it dumps no waves).
   signal state : natural range 0 to state_t'pos(state_t'high) := 0;
 
   -- Operands of the LPM stand-ins. They are loaded only in the DECODE clock of
@@ -216,11 +220,14 @@ begin
     variable top_v      : natural range 0 to STACK_DEPTH_c - 1 := 0;
     variable depth_v    : natural range 0 to STACK_DEPTH_c := 0;
 
+    variable bits_v : word_bits_t;
     procedure set_ac(v : word_t) is
     begin
       if v /= ac_v then
         ac_v := v;
-        ac_o <= to_word(v);
+        bits_v(15 downto 8) := BYTES_c(v / 256);
+        bits_v(7 downto 0)  := BYTES_c(v mod 256);
+        ac_o <= bits_v;
       end if;
     end procedure set_ac;
 
@@ -228,7 +235,9 @@ begin
     begin
       if v /= pc_v then
         pc_v := v;
-        pc_o <= to_addr_bits(v);
+        bits_v(9 downto 8) := BYTES_c(v / 256)(1 downto 0);
+        bits_v(7 downto 0) := BYTES_c(v mod 256);
+        pc_o <= bits_v(9 downto 0);
       end if;
     end procedure set_pc;
 
@@ -236,7 +245,9 @@ begin
     begin
       if v /= ir_v then
         ir_v := v;
-        ir_o <= to_word(v);
+        bits_v(15 downto 8) := BYTES_c(v / 256);
+        bits_v(7 downto 0)  := BYTES_c(v mod 256);
+        ir_o <= bits_v;
       end if;
     end procedure set_ir;
 
@@ -522,7 +533,9 @@ begin
             goto_fetch;
         end case;
       end if;
-      state <= state_t'pos(state_v);
+      if WAVE_STATE then
+        state <= state_t'pos(state_v);
+      end if;
     end if;
   end process cpu;
 

@@ -80,23 +80,64 @@ architecture rtl of slcd is
 
   subtype char_t is std_logic_vector(7 downto 0);
 
+  -- character codes by table look-up and nibbles by bit tests: numeric_std's
+  -- to_unsigned/to_integer cost several hundred instructions a call in GHDL, and the
+  -- sequencer converts at every character it writes
+  type char_table_t is array (0 to 255) of char_t;
+  function char_table return char_table_t is
+    variable t_v : char_table_t;
+  begin
+    for n in t_v'range loop
+      t_v(n) := std_logic_vector(to_unsigned(n, 8));
+    end loop;
+    return t_v;
+  end function char_table;
+  constant CODES_c : char_table_t := char_table;
+
   function ascii(c : character) return char_t is
   begin
-    return std_logic_vector(to_unsigned(character'pos(c), 8));
+    return CODES_c(character'pos(c));
   end function ascii;
+
+  -- a nibble's value, a metavalue bit read as 0 (as to_01 does)
+  function nibble_value(nibble : std_logic_vector(3 downto 0)) return natural is
+    variable n_v : natural range 0 to 15 := 0;
+  begin
+    if nibble(3) = '1' or nibble(3) = 'H' then n_v := n_v + 8; end if;
+    if nibble(2) = '1' or nibble(2) = 'H' then n_v := n_v + 4; end if;
+    if nibble(1) = '1' or nibble(1) = 'H' then n_v := n_v + 2; end if;
+    if nibble(0) = '1' or nibble(0) = 'H' then n_v := n_v + 1; end if;
+    return n_v;
+  end function nibble_value;
 
   function hex_char(nibble : std_logic_vector(3 downto 0)) return char_t is
     variable n_v : natural range 0 to 15;
   begin
-    n_v := to_integer(unsigned(to_01(nibble)));
+    n_v := nibble_value(nibble);
     if n_v < 10 then
-      return std_logic_vector(to_unsigned(16#30# + n_v, 8));
+      return CODES_c(16#30# + n_v);
     end if;
-    return std_logic_vector(to_unsigned(16#41# + n_v - 10, 8));
+    return CODES_c(16#41# + n_v - 10);
   end function hex_char;
 
   constant STATE_WORDS_c : string(1 to 40) :=
     "RDY!" & "KEY2" & "LEFT" & "RGHT" & "FRWD" & "ITRN" & "ADJO" & "ADJI" & "DONE" & "STOP";
+
+  -- the state code of an LCDA word: its value when it is 0..9, else 10 (any other)
+  function state_code(w : std_logic_vector(15 downto 0)) return natural is
+    variable n_v : natural;
+  begin
+    for i in 15 downto 4 loop
+      if w(i) = '1' or w(i) = 'H' then
+        return 10;
+      end if;
+    end loop;
+    n_v := nibble_value(w(3 downto 0));
+    if n_v > 9 then
+      return 10;
+    end if;
+    return n_v;
+  end function state_code;
 
   -- character `pos` (0..3) of the 4-character text for `w`
   function text_char(w : std_logic_vector(15 downto 0); ascii_en : boolean; pos : natural) return char_t is
@@ -105,7 +146,7 @@ architecture rtl of slcd is
     if not ascii_en then
       return hex_char(w(15 - 4 * pos downto 12 - 4 * pos));
     end if;
-    code_v := to_integer(unsigned(to_01(w)));
+    code_v := state_code(w);
     if code_v <= 9 then
       return ascii(STATE_WORDS_c(4 * code_v + pos + 1));
     end if;

@@ -179,7 +179,9 @@ def run_session_rtl(session, mif_path: Path) -> dict:
             BOARD_BUILD,
             BOARD_TOP,
             "tb.cocotb_cosim",
-            parameters={"CLK_HZ": session.clk_hz, "MEM_INIT_FILE": str(Path(mif_path).resolve())},
+            # SCOMP's state signal only when it is dumped (it costs about 4 % of GHDL's time)
+            parameters={"CLK_HZ": session.clk_hz, "MEM_INIT_FILE": str(Path(mif_path).resolve()),
+                        "WAVE_STATE": bool(session.waves)},
             # no pytest assertion rewriting in the simulator: cocotb applies it to every
             # module imported by default, which made Python code there about 3 x slower
             extra_env={"SCOMP_COSIM": json.dumps(cfg), "PYTHONUNBUFFERED": "1",

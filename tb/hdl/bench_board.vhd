@@ -23,7 +23,8 @@ entity bench_board is
     SWITCHES         : natural  := 16#0020#;  -- the stand-in's switches
     STIMULUS_FILE    : string   := "";        -- "" = the stand-in, else a recorded run (see above)
     STEP_NS          : positive := 5_000_000; -- the recorded run's plant step
-    SIM_EVENT_DRIVEN : boolean  := true       -- board_sim's default (false: the clocked devices)
+    SIM_EVENT_DRIVEN : boolean  := true;      -- board_sim's default (false: the clocked devices)
+    WAVE_STATE       : boolean  := false      -- as the co-simulation without waves
   );
 end entity bench_board;
 
@@ -37,7 +38,7 @@ architecture sim of bench_board is
 begin
   board : entity work.board_sim
     generic map (CLK_HZ => CLK_HZ, MEM_INIT_FILE => MEM_INIT_FILE, LCD_FAST_SIM => false,
-                 SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
+                 SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN, WAVE_STATE => WAVE_STATE)
     port map (
       key_i => key, sw_i => sw,
       dist0_i => dist0, dist1_i => dist1, dist2_i => dist2, dist3_i => dist3,

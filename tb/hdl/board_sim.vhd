@@ -10,7 +10,8 @@ entity board_sim is
     CLK_HZ           : positive := 100_000;
     MEM_INIT_FILE    : string   := "";
     LCD_FAST_SIM     : boolean  := false;
-    SIM_EVENT_DRIVEN : boolean  := true     -- de2_top's idle devices sleep (the same values, faster)
+    SIM_EVENT_DRIVEN : boolean  := true;    -- de2_top's idle devices sleep (the same values, faster)
+    WAVE_STATE       : boolean  := true     -- SCOMP's state signal for waveforms (false: about 4 % faster)
   );
   port (
     -- DE2 pins
@@ -87,7 +88,7 @@ architecture sim of board_sim is
 begin
   board : entity work.de2_top
     generic map (CLK_HZ => CLK_HZ, MEM_INIT_FILE => MEM_INIT_FILE, LCD_FAST_SIM => LCD_FAST_SIM,
-                 SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN)
+                 SIM_EVENT_DRIVEN => SIM_EVENT_DRIVEN, WAVE_STATE => WAVE_STATE)
     port map (
       clk_i => clk, key_i => key_i, sw_i => sw_i, ledr_o => ledr_o, ledg_o => ledg_o,
       hex0_o => hex0_o, hex1_o => hex1_o, hex2_o => hex2_o, hex3_o => hex3_o,

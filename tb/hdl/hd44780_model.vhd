@@ -25,6 +25,37 @@ end entity hd44780_model;
 architecture behavioural of hd44780_model is
   constant SPACE_c : std_logic_vector(7 downto 0) := x"20";
 
+  -- the 32-bit write count as bits by byte look-ups (numeric_std's to_unsigned of 32
+  -- bits costs over a thousand instructions in GHDL, at every write)
+  type byte_table_t is array (0 to 255) of std_logic_vector(7 downto 0);
+  function byte_table return byte_table_t is
+    variable t_v : byte_table_t;
+  begin
+    for n in t_v'range loop
+      t_v(n) := std_logic_vector(to_unsigned(n, 8));
+    end loop;
+    return t_v;
+  end function byte_table;
+  constant BYTES_c : byte_table_t := byte_table;
+
+  function count_bits(n : natural) return std_logic_vector is
+  begin
+    return BYTES_c(n / 2 ** 24 mod 256) & BYTES_c(n / 2 ** 16 mod 256) & BYTES_c(n / 256 mod 256) & BYTES_c(n mod 256);
+  end function count_bits;
+
+  -- the data pins' value (checked for metavalues before)
+  function byte_value(v : std_logic_vector(7 downto 0)) return natural is
+    variable n_v : natural range 0 to 255 := 0;
+  begin
+    for i in v'range loop
+      n_v := 2 * n_v;
+      if v(i) = '1' or v(i) = 'H' then
+        n_v := n_v + 1;
+      end if;
+    end loop;
+    return n_v;
+  end function byte_value;
+
   -- datasheet minimums (HD44780U, the slower 2.7-4.5 V column)
   constant T_PWEH_c   : time := 450 ns;   -- E high
   constant T_AS_c     : time := 60 ns;    -- RS before E rises
@@ -165,8 +196,8 @@ begin
           if writes_v < integer'high then
             writes_v := writes_v + 1;
           end if;
-          writes_o <= std_logic_vector(to_unsigned(writes_v, 32));
-          d_v      := to_integer(unsigned(lcd_data_i));
+          writes_o <= count_bits(writes_v);
+          d_v      := byte_value(lcd_data_i);
           busy_until_v := now + T_CMD_c;
           if lcd_rs_i = '0' and d_v < 16#40# then
             dirty_v := true;                    -- an instruction that may change what shows
