@@ -16,9 +16,10 @@ written through cocotb's raw GPI handles (``handle._handle``: a
 ``.value`` read builds a LogicArray and a write re-checks the range, 2-3 us
 each; the raw calls are what those do underneath, with the same write action
 as ``COCOTB_TRUST_INERTIAL_WRITES=1``), an input port is written only when its
-value changes, and the display is decoded and sent only when one of its pins
-changed since the last sample (the session records a view only when it
-changes, so not sending an unchanged one is the same).
+value changes, and the display is read, decoded and sent only when board_sim's
+count of display changes (``view_changes_o``) moved since the last sample (the
+session records a view only when it changes, so not sending an unchanged one
+is the same).
 """
 from __future__ import annotations
 
@@ -39,8 +40,6 @@ _DEPOSIT = 0
 
 #: the input ports in the order of rtl_engine.TO_SIM (after its "ended" flag)
 _INPUT_PORTS = tuple(f"dist{i}_i" for i in range(8)) + ("lpos_i", "rpos_i", "lvel_i", "rvel_i", "key_i", "sw_i")
-#: the ports read_view() reads
-_VIEW_PORTS = tuple(f"hex{i}_o" for i in range(8)) + ("lcd_line1_o", "lcd_line2_o", "ledr_o", "ledg_o")
 
 
 class _Inputs:
@@ -59,21 +58,22 @@ class _Inputs:
 
 
 class _View:
-    """read_view(dut) when one of its ports changed since the last call, else None."""
+    """read_view(dut) when the display changed since the last call, else None
+    (board_sim counts the changes of its display ports in view_changes_o)."""
 
     def __init__(self, dut) -> None:
         from tb.board_view import read_view
 
         self.dut = dut
         self.read_view = read_view
-        self.handles = [getattr(dut, n)._handle for n in _VIEW_PORTS]
-        self.pins: list[str] | None = None
+        self.changes = dut.view_changes_o._handle.get_signal_val_binstr
+        self.last: str | None = None
 
     def changed(self) -> dict | None:
-        pins = [h.get_signal_val_binstr() for h in self.handles]
-        if pins == self.pins:
+        n = self.changes()
+        if n == self.last:
             return None
-        self.pins = pins
+        self.last = n
         return self.read_view(self.dut)
 
 

@@ -63,6 +63,7 @@ entity board_sim is
     lcd_frames_o     : out std_logic_vector(15 downto 0);   -- full LCD rewrites so far (wraps)
     lcd_writes_o     : out std_logic_vector(31 downto 0);   -- LCD bus writes since power-on
     lcd_violations_o : out std_logic_vector(15 downto 0);   -- LCD timing violations (not with LCD_FAST_SIM)
+    view_changes_o   : out std_logic_vector(15 downto 0);   -- changes of the LEDs, digits or LCD lines so far (wraps)
     -- run control and counters (cycles from the first FETCH after reset, frozen once halt_o is set)
     cycles_o         : out std_logic_vector(31 downto 0);   -- valid when done_o, or after toggling sample_i
     instructions_o   : out std_logic_vector(31 downto 0);
@@ -215,4 +216,15 @@ begin
     end if;
   end process lcd_frame_counter;
   lcd_frames_o <= std_logic_vector(to_unsigned(frames, 16));
+
+  -- Counts the changes of what a person sees (LEDs, the eight digits, the LCD's two
+  -- lines): the co-simulation reads this one port at each display sample and the
+  -- twelve display ports only when it moved. Simulation only; wakes only on a change.
+  view_watch : process (ledr_o, ledg_o, hex0_o, hex1_o, hex2_o, hex3_o, hex4_o, hex5_o, hex6_o, hex7_o,
+                        lcd_line1_o, lcd_line2_o)
+    variable n_v : natural range 0 to 65535 := 0;
+  begin
+    n_v := (n_v + 1) mod 65536;
+    view_changes_o <= std_logic_vector(to_unsigned(n_v, 16));
+  end process view_watch;
 end architecture sim;
