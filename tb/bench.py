@@ -51,19 +51,26 @@ def _build_bench() -> Path:
 
 
 def _run_bench(mif: Path, clk_hz: int, sim_s: float, generics: dict[str, object] | None = None) -> float:
-    """Wall seconds of ``ghdl -r bench_board`` for ``sim_s`` simulated seconds."""
+    """Wall seconds ``ghdl -r bench_board`` takes to simulate ``sim_s`` seconds, less
+    its start-up (elaboration, the .mif, the stimulus file: the best of two runs that
+    stop at time 0), so it compares with the co-simulation's loop time."""
     folder = _build_bench()
-    cmd = ["ghdl", "-r", *ghdl.STD_ARGS, "--work=top", BENCH_TOP,
-           f"-gMEM_INIT_FILE={mif.resolve()}", f"-gCLK_HZ={clk_hz}",
-           *(f"-g{k}={v}" for k, v in (generics or {}).items()),
-           f"--stop-time={round(sim_s * 1e6)}us"]
     env = dict(os.environ, GHDL_BACKEND=ghdl.backend())
-    t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=folder, env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    if proc.returncode != 0:
-        raise RuntimeError(f"bench_board failed:\n{proc.stdout}\n{proc.stderr}")
-    return wall
+
+    def wall(stop_us: int) -> float:
+        cmd = ["ghdl", "-r", *ghdl.STD_ARGS, "--work=top", BENCH_TOP,
+               f"-gMEM_INIT_FILE={mif.resolve()}", f"-gCLK_HZ={clk_hz}",
+               *(f"-g{k}={v}" for k, v in (generics or {}).items()),
+               f"--stop-time={stop_us}us"]
+        t0 = time.perf_counter()
+        proc = subprocess.run(cmd, cwd=folder, env=env, capture_output=True, text=True)
+        elapsed = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise RuntimeError(f"bench_board failed:\n{proc.stdout}\n{proc.stderr}")
+        return elapsed
+
+    start_up = min(wall(0), wall(0))
+    return max(wall(round(sim_s * 1e6)) - start_up, 1e-9)
 
 
 def bare_board(mif: Path, clk_hz: int, sim_s: float) -> dict:

@@ -8,6 +8,7 @@
 -- * STIMULUS_FILE = a text file (tb/bench.py writes it from a co-simulation run): the
 --   board inputs of every plant step of that run, applied at the step's start, so the
 --   board does exactly the work it does in the co-simulation, without the Python.
+--   The file is read whole at time 0 (tb/bench.py subtracts that start-up).
 --   Each line: step index, then KEY3..0, SW17..0, DIST0..DIST7, LPOS and RPOS as high
 --   and low 16-bit halves, LVEL, RVEL (decimal; the 16-bit words unsigned); a line is
 --   applied at step * STEP_NS and stays until the next one.
@@ -91,59 +92,69 @@ begin
 
   recorded : if STIMULUS_FILE /= "" generate
     replay : process
+      constant FIELDS_c : natural := 17;   -- step, KEY, SW, DIST0..7, LPOS hi lo, RPOS hi lo, LVEL, RVEL
+      type row_t is array (0 to FIELDS_c - 1) of natural;
+      type rows_t is array (natural range <>) of row_t;
+      type rows_ptr_t is access rows_t;
       file stimulus : text;
       variable status_v : file_open_status;
       variable l_v      : line;
-      variable step_v   : natural;
-      variable n_v      : natural;
-      variable hi_v     : natural;
-
-      impure function field return natural is
-        variable good_v : boolean;
-        variable x_v    : integer;
-      begin
-        read(l_v, x_v, good_v);
-        assert good_v and x_v >= 0
-          report "bench_board: " & STIMULUS_FILE & ": step " & integer'image(step_v) & ": bad field"
-          severity failure;
-        return x_v;
-      end function field;
+      variable rows_v   : rows_ptr_t;
+      variable n_v      : natural := 0;
+      variable row_v    : row_t;
+      variable x_v      : integer;
+      variable good_v   : boolean;
 
       function word(v : natural) return std_logic_vector is
       begin
         return std_logic_vector(to_unsigned(v, 16));
       end function word;
     begin
-      file_open(status_v, stimulus, STIMULUS_FILE, read_mode);
-      assert status_v = open_ok
-        report "bench_board: cannot open " & STIMULUS_FILE severity failure;
-      while not endfile(stimulus) loop
-        readline(stimulus, l_v);
-        next when l_v'length = 0;
-        step_v := 0;
-        step_v := field;
-        if step_v * (STEP_NS * 1 ns) > now then
-          wait for step_v * (STEP_NS * 1 ns) - now;
+      -- read the whole file first (at time 0), so the replay itself costs next to nothing
+      for reading in 1 to 2 loop
+        file_open(status_v, stimulus, STIMULUS_FILE, read_mode);
+        assert status_v = open_ok report "bench_board: cannot open " & STIMULUS_FILE severity failure;
+        n_v := 0;
+        while not endfile(stimulus) loop
+          readline(stimulus, l_v);
+          next when l_v'length = 0;
+          if reading = 2 then
+            for f in row_t'range loop
+              read(l_v, x_v, good_v);
+              assert good_v and x_v >= 0
+                report "bench_board: " & STIMULUS_FILE & ": line " & integer'image(n_v + 1) & ": bad field"
+                severity failure;
+              rows_v(n_v)(f) := x_v;
+            end loop;
+          end if;
+          n_v := n_v + 1;
+        end loop;
+        file_close(stimulus);
+        if reading = 1 then
+          rows_v := new rows_t(0 to n_v - 1);
         end if;
-        key   <= std_logic_vector(to_unsigned(field, 4));
-        n_v   := field;
-        sw    <= std_logic_vector(to_unsigned(n_v, 18));
-        dist0 <= word(field);
-        dist1 <= word(field);
-        dist2 <= word(field);
-        dist3 <= word(field);
-        dist4 <= word(field);
-        dist5 <= word(field);
-        dist6 <= word(field);
-        dist7 <= word(field);
-        hi_v  := field;
-        lpos  <= word(hi_v) & word(field);
-        hi_v  := field;
-        rpos  <= word(hi_v) & word(field);
-        lvel  <= word(field);
-        rvel  <= word(field);
       end loop;
-      file_close(stimulus);
+      for r in 0 to n_v - 1 loop
+        row_v := rows_v(r);
+        if row_v(0) * (STEP_NS * 1 ns) > now then
+          wait for row_v(0) * (STEP_NS * 1 ns) - now;
+        end if;
+        key   <= std_logic_vector(to_unsigned(row_v(1), 4));
+        sw    <= std_logic_vector(to_unsigned(row_v(2), 18));
+        dist0 <= word(row_v(3));
+        dist1 <= word(row_v(4));
+        dist2 <= word(row_v(5));
+        dist3 <= word(row_v(6));
+        dist4 <= word(row_v(7));
+        dist5 <= word(row_v(8));
+        dist6 <= word(row_v(9));
+        dist7 <= word(row_v(10));
+        lpos  <= word(row_v(11)) & word(row_v(12));
+        rpos  <= word(row_v(13)) & word(row_v(14));
+        lvel  <= word(row_v(15));
+        rvel  <= word(row_v(16));
+      end loop;
+      deallocate(rows_v);
       wait;
     end process replay;
   end generate recorded;
