@@ -51,6 +51,37 @@ def ray_cast(origins: np.ndarray, dirs: np.ndarray, segs: np.ndarray,
     return best, np.where(np.isfinite(best), cos_inc, 0.0)
 
 
+def fan_cast(px: float, py: float, dirs: np.ndarray, segs: np.ndarray,
+             max_t: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`ray_cast` for rays that all start at ``(px, py)`` (a sonar's fan).
+
+    The same numbers, bit for bit (the same operations on each element; the terms
+    that depend only on the origin are computed once per segment instead of once
+    per ray and segment), in fewer numpy operations: a ping is most of the plant's
+    time, and the co-simulation steps the plant while GHDL simulates the step.
+    """
+    R = dirs.shape[0]
+    if segs.shape[0] == 0:
+        return np.full(R, math.inf), np.zeros(R)
+    ax, ay = segs[:, 0], segs[:, 1]
+    ex, ey = segs[:, 2] - ax, segs[:, 3] - ay
+    dx, dy = dirs[:, 0:1], dirs[:, 1:2]                         # (R, 1)
+    wx = ax - px                                                # (S,): the same for every ray
+    wy = ay - py
+    denom = dx * ey - dy * ex                                   # (R, S)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (wx * ey - wy * ex) / denom
+        s = (wx * dy - wy * dx) / denom
+    hit = (t >= 0.0) & (t <= max_t) & (s >= 0.0) & (s <= 1.0) & (np.abs(denom) > EPS)
+    t = np.where(hit, t, math.inf)
+    j = t.argmin(axis=1)
+    rows = np.arange(R)
+    best = t[rows, j]
+    elen = np.hypot(ex[j], ey[j])
+    cos_inc = np.abs(denom[rows, j]) / np.where(elen > 0, elen, 1.0)
+    return best, np.where(np.isfinite(best), cos_inc, 0.0)
+
+
 def _orient(px, py, qx, qy, rx, ry):
     return (qx - px) * (ry - py) - (qy - py) * (rx - px)
 

@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from robot_model.config import RobotConfig, SonarPreset
-from robot_model.geometry import ray_cast
+from robot_model.geometry import fan_cast, ray_cast
 
 NO_ECHO = 0xFFFF
 N_SONARS = 8
@@ -51,6 +51,8 @@ class SonarModel:
         self.offsets = (np.linspace(-half, half, preset.rays) if preset.rays > 1
                         else np.zeros(1))
         self.cos_cutoff = math.cos(math.radians(preset.specular_cutoff_deg))
+        self._pos = self.pos.tolist()                     # plain floats for one ping's arithmetic
+        self._axis = self.axis.tolist()
 
     def true_range(self, sensors: np.ndarray, x: float, y: float, theta: float) -> np.ndarray:
         """Noise-free nearest echo (mm, ``inf`` = none) of each listed sensor."""
@@ -81,8 +83,22 @@ class SonarModel:
         d = min(max(d, self.min_range), self.max_range)
         return min(int(round(d)), NO_ECHO - 1)
 
+    def fan_range(self, i: int, x: float, y: float, theta: float) -> float:
+        """``true_range`` of one sensor, the same number bit for bit (the same
+        operations in the same order, on plain floats where they are scalars, and
+        :func:`fan_cast` for its rays, which share the origin), in fewer numpy calls."""
+        c, s = math.cos(theta), math.sin(theta)
+        p0, p1 = self._pos[i]
+        px = x + c * p0 - s * p1
+        py = y + s * p0 + c * p1
+        ang = (theta + self._axis[i]) + self.offsets
+        dirs = np.column_stack([np.cos(ang), np.sin(ang)])
+        t, cos_inc = fan_cast(px, py, dirs, self.segs, self.max_range)
+        t = np.where(cos_inc >= self.cos_cutoff - 1e-12, t, math.inf)
+        return float(t.min())
+
     def ping(self, i: int, x: float, y: float, theta: float) -> int:
-        return self.reading(float(self.true_range(np.array([i]), x, y, theta)[0]))
+        return self.reading(self.fan_range(i, x, y, theta))
 
 
 class SonarSchedule:
