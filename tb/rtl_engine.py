@@ -12,7 +12,6 @@ message each way per plant step, and the plant works one step ahead:
 * at the end of step ``n`` the simulator sends the board's outputs and finds the
   inputs for step ``n + 1`` already waiting; this process then takes the outputs
   (:meth:`CosimSession.take_outputs`) and moves the plant over step ``n + 1``.
-  It polls the link with short sleeps rather than blocking on it (:func:`recv_polling`).
 
 So the plant's Python time overlaps GHDL's instead of adding to it (cocotb keeps
 the GIL while GHDL runs, so a thread in the simulator process could not). The
@@ -29,7 +28,6 @@ import socket
 import struct
 import tempfile
 import threading
-import time
 from pathlib import Path
 
 from scomp.errors import UserError
@@ -82,53 +80,6 @@ def recv_exact(sock: socket.socket, n: int) -> bytes:
     return data
 
 
-#: the plant's side looks at the link this often while it waits (see recv_polling),
-#: and less and less often, down to every POLL_MAX_S, once it has waited POLL_FAST_S
-#: (a slow simulator: waves, start-up)
-POLL_S = 20e-6
-POLL_FAST_S = 1e-3
-POLL_MAX_S = 1e-3
-
-
-def _fine_sleeps() -> None:
-    """Let this thread's short sleeps be short: Linux adds a 50 us "timer slack" to
-    every sleep by default (sleep(20 us) took 107 us here, 40 us with 1 ns slack)."""
-    try:
-        import ctypes
-        ctypes.CDLL(None).prctl(29, 1, 0, 0, 0)          # PR_SET_TIMERSLACK, 1 ns
-    except (OSError, AttributeError):
-        pass                                              # not Linux: plain sleeps
-
-
-def recv_polling(sock: socket.socket, n: int) -> bytes:
-    """``n`` bytes, looking at the socket every POLL_S instead of blocking in recv.
-
-    A sender whose receiver is blocked in recv has to wake it, and here (a VM) that
-    cost the simulator's send about 10 us a step, measured, the largest part of its
-    Python time, and GHDL ran slower after it (the wake-up's interrupt). The plant's
-    side is never blocked on the link, so the simulator's send only queues bytes;
-    between looks this thread sleeps (the core idles, it does not spin).
-    """
-    data = b""
-    pause = POLL_S
-    since = None
-    while len(data) < n:
-        try:
-            more = sock.recv(n - len(data), socket.MSG_DONTWAIT)
-        except BlockingIOError:
-            now = time.perf_counter()
-            if since is None:
-                since = now
-            elif now - since > POLL_FAST_S:
-                pause = min(2 * pause, POLL_MAX_S)
-            time.sleep(pause)
-            continue
-        if not more:
-            raise ConnectionError("the co-simulation link closed")
-        data += more
-    return data
-
-
 class _PlantServer(threading.Thread):
     """Serves one session to the simulator over the link (see the module docstring)."""
 
@@ -154,21 +105,20 @@ class _PlantServer(threading.Thread):
             self.error = e
 
     def _serve(self, conn: socket.socket) -> None:
-        _fine_sleeps()
         s = self.session
         conn.sendall(pack_inputs(s.inputs(), False))
         running = s.step_plant()                        # the plant over step 0
         nxt = s.peek_inputs()
         conn.sendall(pack_inputs(nxt, not running))     # step 1's inputs, or: the run ends with step 0
         while True:
-            kind, lcmd, rcmd, sonaren = FROM_SIM.unpack(recv_polling(conn, FROM_SIM.size))
+            kind, lcmd, rcmd, sonaren = FROM_SIM.unpack(recv_exact(conn, FROM_SIM.size))
             if kind == END:
-                self.end = END_INFO.unpack(recv_polling(conn, END_INFO.size))
+                self.end = END_INFO.unpack(recv_exact(conn, END_INFO.size))
                 return
             view = None
             if kind == VIEW:
-                (n,) = VIEW_LEN.unpack(recv_polling(conn, VIEW_LEN.size))
-                view = json.loads(recv_polling(conn, n))
+                (n,) = VIEW_LEN.unpack(recv_exact(conn, VIEW_LEN.size))
+                view = json.loads(recv_exact(conn, n))
             s.take_outputs(BoardOutputs(lcmd, rcmd, sonaren, view))
             if s.ended:
                 continue                                # the simulator sends END next
