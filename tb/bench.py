@@ -2,6 +2,9 @@
 
 * ``rtl_cycles_per_s``: the full co-simulation (GHDL + cocotb + the Python
   plant) on the demo course, SCOMP clocks per wall second inside the run loop.
+* every demo run is timed ``--repeats`` times (default 2), the co-simulation and
+  the bare replay side by side, and the best of each counts: the machine is
+  shared and its speed drifts by tens of percent over minutes.
 * ``bare_cycles_per_s``: GHDL alone on the same board RTL doing the same work:
   ``tb/hdl/bench_board.vhd`` replays the board inputs of every plant step of
   the demo's runs (recorded from the ISS engine, whose co-simulation is
@@ -121,10 +124,12 @@ def bare_replay(mif: Path, stimulus: Path, rec: dict, clk_hz: int) -> dict:
     return {"cycles": rec["cycles"], "wall_s": wall}
 
 
-def cosim_demo(firmware: Path, clk_hz: int, engine: str, out: Path) -> dict:
-    """Run ``scomp sim --course demo`` and collect cycles and wall times of its runs."""
+def cosim_demo(firmware: Path, clk_hz: int, engine: str, out: Path, run: str | None = None) -> dict:
+    """Run ``scomp sim --course demo`` (one run of it when ``run`` is given) and
+    collect cycles and wall times of its runs."""
     cmd = [sys.executable, "-m", "scomp.cli", "sim", "--course", "demo", "--firmware", str(firmware),
-           "--clk-hz", str(clk_hz), "--engine", engine, "--out", str(out), "--json", "--quiet"]
+           "--clk-hz", str(clk_hz), "--engine", engine, "--out", str(out), "--json", "--quiet",
+           *(["--run", run] if run else [])]
     t0 = time.perf_counter()
     proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     wall_total = time.perf_counter() - t0
@@ -152,6 +157,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--firmware", default=str(ROOT / "firmware" / "wallfollow.asm"))
     p.add_argument("--bare-s", type=float, default=30.0, help="simulated seconds of the stand-in bare-GHDL run")
     p.add_argument("--skip-iss-sim", action="store_true", help="do not also time the demo on the ISS engine")
+    p.add_argument("--repeats", type=int, default=2, help="passes over the demo runs (the best of each counts)")
     args = p.parse_args(argv)
 
     from robot_model.course import load_course
@@ -162,16 +168,35 @@ def main(argv: list[str] | None = None) -> int:
     mif = _firmware_mif(firmware, work / "firmware.mif")
     print(f"bench: GHDL back end {ghdl.backend()}, CLK_HZ {args.clk_hz}", file=sys.stderr)
 
+    # The machine is shared and its speed drifts by tens of percent over minutes, so each
+    # demo run is timed --repeats times, co-simulation and bare replay side by side,
+    # and the best of each counts (the end-to-end figure comes from the first pass).
     print("bench: co-simulation of the demo on the RTL ...", file=sys.stderr)
     rtl = cosim_demo(firmware, args.clk_hz, "rtl", work / "sim_rtl")
-    print("bench: bare GHDL board replaying the demo's runs ...", file=sys.stderr)
-    replay_cycles = replay_wall = 0.0
-    for run in load_course("demo").runs:
-        stim = work / f"stimulus_{run.safe_name}.txt"
-        rec = record_stimulus(firmware, "demo", run.name, args.clk_hz, stim)
-        r = bare_replay(mif, stim, rec, args.clk_hz)
-        replay_cycles += r["cycles"]
-        replay_wall += r["wall_s"]
+    runs = [r.name for r in load_course("demo").runs]
+    best_cosim = {r["run"]: r["wall_s"] for r in rtl["runs"]}
+    cycles_of = {r["run"]: r["cycles"] for r in rtl["runs"]}
+    best_bare: dict[str, float] = {}
+    records = {}
+    for run in runs:
+        stim = work / f"stimulus_{run.replace(' ', '_')}.txt"
+        records[run] = (stim, record_stimulus(firmware, "demo", run, args.clk_hz, stim))
+    for rep in range(args.repeats):
+        for run in runs:
+            print(f"bench: pass {rep + 1}/{args.repeats}: {run}: bare GHDL replay, co-simulation ...", file=sys.stderr)
+            stim, rec = records[run]
+            r = bare_replay(mif, stim, rec, args.clk_hz)
+            best_bare[run] = min(best_bare.get(run, float("inf")), r["wall_s"])
+            if rep > 0 or run not in best_cosim:
+                c = cosim_demo(firmware, args.clk_hz, "rtl", work / "sim_rtl", run=run)["runs"][0]
+                best_cosim[run] = min(best_cosim.get(run, float("inf")), c["wall_s"])
+    replay_cycles = sum(records[run][1]["cycles"] for run in runs)
+    replay_wall = sum(best_bare[run] for run in runs)
+    cosim_cycles = sum(cycles_of[run] for run in runs)
+    cosim_wall = sum(best_cosim[run] for run in runs)
+    rtl["cycles_per_s"] = cosim_cycles / cosim_wall
+    rtl["rtf"] = cosim_cycles / args.clk_hz / cosim_wall
+    rtl["wall_s"] = cosim_wall
     print("bench: bare GHDL board with the VHDL robot stand-in ...", file=sys.stderr)
     bare = bare_board(mif, args.clk_hz, args.bare_s)
     iss_sim = None
@@ -193,6 +218,9 @@ def main(argv: list[str] | None = None) -> int:
         "demo_sim_s": round(rtl["sim_s"], 2),
         "demo_wall_s": round(rtl["wall_s"], 2),
         "demo_runs": rtl["runs"],
+        "demo_best_wall_s": {run: round(best_cosim[run], 3) for run in runs},
+        "bare_replay_best_wall_s": {run: round(best_bare[run], 3) for run in runs},
+        "repeats": args.repeats,
         "bare_replay_sim_s": round(replay_cycles / args.clk_hz, 2),
         "bare_replay_wall_s": round(replay_wall, 2),
         "bare_standin_cycles_per_s": round(bare["bare_cycles_per_s"]),
