@@ -19,6 +19,23 @@ def polyline_segments(points: np.ndarray) -> np.ndarray:
     return np.hstack([p[:-1], p[1:]])
 
 
+def _nearest(R, dx, dy, wx, wy, ex, ey, max_t):
+    """The nearest hit of each of ``R`` rays ``d`` against segments ``a + s e``, with
+    ``w = a - origin`` (shapes broadcast to ``(R, S)``): ``(t, |sin grazing|)``."""
+    denom = dx * ey - dy * ex                                   # cross(d, e)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (wx * ey - wy * ex) / denom                         # cross(w, e) / cross(d, e)
+        s = (wx * dy - wy * dx) / denom                         # cross(w, d) / cross(d, e)
+    hit = (t >= 0.0) & (t <= max_t) & (s >= 0.0) & (s <= 1.0) & (np.abs(denom) > EPS)
+    t = np.where(hit, t, math.inf)
+    j = t.argmin(axis=1)
+    rows = np.arange(R)
+    best = t[rows, j]
+    elen = np.hypot(ex[j], ey[j])
+    cos_inc = np.abs(denom[rows, j]) / np.where(elen > 0, elen, 1.0)
+    return best, np.where(np.isfinite(best), cos_inc, 0.0)
+
+
 def ray_cast(origins: np.ndarray, dirs: np.ndarray, segs: np.ndarray,
              max_t: float = math.inf) -> tuple[np.ndarray, np.ndarray]:
     """Nearest wall hit of each ray: all rays x all segments at once.
@@ -37,18 +54,7 @@ def ray_cast(origins: np.ndarray, dirs: np.ndarray, segs: np.ndarray,
     dx, dy = dirs[:, 0:1], dirs[:, 1:2]                         # (R, 1)
     wx = ax[None, :] - origins[:, 0:1]                          # (R, S)
     wy = ay[None, :] - origins[:, 1:2]
-    denom = dx * ey - dy * ex                                   # cross(d, e)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (wx * ey - wy * ex) / denom                         # cross(w, e) / cross(d, e)
-        s = (wx * dy - wy * dx) / denom                         # cross(w, d) / cross(d, e)
-    hit = (t >= 0.0) & (t <= max_t) & (s >= 0.0) & (s <= 1.0) & (np.abs(denom) > EPS)
-    t = np.where(hit, t, math.inf)
-    j = t.argmin(axis=1)
-    rows = np.arange(R)
-    best = t[rows, j]
-    elen = np.hypot(ex[j], ey[j])
-    cos_inc = np.abs(denom[rows, j]) / np.where(elen > 0, elen, 1.0)
-    return best, np.where(np.isfinite(best), cos_inc, 0.0)
+    return _nearest(R, dx, dy, wx, wy, ex, ey, max_t)
 
 
 def fan_cast(px: float, py: float, dirs: np.ndarray, segs: np.ndarray,
@@ -68,18 +74,7 @@ def fan_cast(px: float, py: float, dirs: np.ndarray, segs: np.ndarray,
     dx, dy = dirs[:, 0:1], dirs[:, 1:2]                         # (R, 1)
     wx = ax - px                                                # (S,): the same for every ray
     wy = ay - py
-    denom = dx * ey - dy * ex                                   # (R, S)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = (wx * ey - wy * ex) / denom
-        s = (wx * dy - wy * dx) / denom
-    hit = (t >= 0.0) & (t <= max_t) & (s >= 0.0) & (s <= 1.0) & (np.abs(denom) > EPS)
-    t = np.where(hit, t, math.inf)
-    j = t.argmin(axis=1)
-    rows = np.arange(R)
-    best = t[rows, j]
-    elen = np.hypot(ex[j], ey[j])
-    cos_inc = np.abs(denom[rows, j]) / np.where(elen > 0, elen, 1.0)
-    return best, np.where(np.isfinite(best), cos_inc, 0.0)
+    return _nearest(R, dx, dy, wx, wy, ex, ey, max_t)
 
 
 def _orient(px, py, qx, qy, rx, ry):
