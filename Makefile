@@ -19,7 +19,7 @@ SONAR    ?=
 BOARD    ?=
 # number of random instructions in the RTL-vs-ISS differential test
 DIFF_INSTRUCTIONS ?=
-# fuzz budget of tests/test_robustness.py: a multiplier of its cases (docs/promises.md)
+# fuzz budget of tests/system/test_robustness.py: a multiplier of its cases (docs/promises.md)
 ROBUSTNESS_EXAMPLES ?=
 # pytest-xdist workers (auto = one per core)
 JOBS ?= auto
@@ -54,7 +54,7 @@ sim: setup
 	  $(if $(BOARD),--board $(BOARD))
 
 bench: setup
-	@$(PY) -m tb.bench --out build/bench.json
+	@$(PY) -m tb.tools.bench --out build/bench.json
 
 compare: setup
 	@$(SCOMP) compare --out build/compare $(if $(BOARD),--board $(BOARD))

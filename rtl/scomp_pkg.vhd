@@ -1,6 +1,6 @@
 -- GENERATED FILE: do not edit by hand.
 -- Written by `python -m scomp.gen_vhdl` from the opcode table scomp/isa.py;
--- tests/test_vhdl_pkg.py checks that it is current.
+-- tests/unit/test_vhdl_pkg.py checks that it is current.
 --
 -- scomp_pkg: the SCOMP opcodes (IR[15:10]), their clock counts and the
 -- machine's sizes, for rtl/scomp.vhd and the test benches.

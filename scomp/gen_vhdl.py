@@ -1,7 +1,7 @@
 """Generate ``rtl/scomp_pkg.vhd`` (the VHDL opcode constants) from :mod:`scomp.isa`.
 
 ``python -m scomp.gen_vhdl`` rewrites the file; ``--check`` only compares and
-exits 1 when the committed file is stale.  ``tests/test_vhdl_pkg.py`` runs the
+exits 1 when the committed file is stale.  ``tests/unit/test_vhdl_pkg.py`` runs the
 comparison, so the RTL and the Python table cannot drift apart.
 """
 from __future__ import annotations
@@ -27,7 +27,7 @@ def render() -> str:
     out: list[str] = [
         "-- GENERATED FILE: do not edit by hand.",
         "-- Written by `python -m scomp.gen_vhdl` from the opcode table scomp/isa.py;",
-        "-- tests/test_vhdl_pkg.py checks that it is current.",
+        "-- tests/unit/test_vhdl_pkg.py checks that it is current.",
         "--",
         "-- scomp_pkg: the SCOMP opcodes (IR[15:10]), their clock counts and the",
         "-- machine's sizes, for rtl/scomp.vhd and the test benches.",

@@ -1,5 +1,5 @@
--- Simulation only: the robot side's benches (tb/cocotb_sonar.py, cocotb_robot_io.py,
--- cocotb_robot_lockstep.py): a timebase + sonar + robot_io + echo_model on one clock.
+-- Simulation only: the robot side's benches (tb/benches/sonar.py, robot_io.py,
+-- robot_lockstep.py): a timebase + sonar + robot_io + echo_model on one clock.
 library ieee;
 use ieee.std_logic_1164.all;
 use ieee.numeric_std.all;

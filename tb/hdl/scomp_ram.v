@@ -1,7 +1,7 @@
 // scomp_ram.v: rtl/scomp_ram.vhd for the Verilator engine (the same simple dual-port
 // synchronous RAM: port A read/write with old data on a write, port B read-only on
 // its own clock). The contents come from the hex file named by the plus-argument
-// +mem_hex=<file> (1024 words, tb/verilator.py writes it from the .mif), so one
+// +mem_hex=<file> (1024 words, tb/simulators/verilator.py writes it from the .mif), so one
 // build serves every firmware; without it the memory starts as all zeros.
 module scomp_ram (
     input  wire        clk_i,

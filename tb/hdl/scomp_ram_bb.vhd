@@ -1,5 +1,5 @@
 -- scomp_ram (black box): the ports of rtl/scomp_ram.vhd with no body, for the Verilator
--- engine's GHDL conversion only (tb/verilator.py); Verilator gets tb/hdl/scomp_ram.v.
+-- engine's GHDL conversion only (tb/simulators/verilator.py); Verilator gets tb/hdl/scomp_ram.v.
 library ieee;
 use ieee.std_logic_1164.all;
 

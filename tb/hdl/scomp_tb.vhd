@@ -6,7 +6,7 @@
 --               this one, modulo 2^16
 --   others      unanswered (an IN reads 0x0000: the bus is an OR of enabled drivers)
 -- The device is not reset by rstn_i (its state survives CPU resets), so a
--- program restarted by a reset sees new values. tb/diff_programs.py models
+-- program restarted by a reset sees new values. tb/models/programs.py models
 -- it for the ISS (TestDevice).
 library ieee;
 use ieee.std_logic_1164.all;

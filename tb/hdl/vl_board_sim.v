@@ -1,5 +1,5 @@
 // vl_board_sim.v: tb/hdl/board_sim.vhd for the Verilator engine, with the same ports, so
-// the cocotb modules (tb/cocotb_run.py, tb/cocotb_cosim.py) drive it unchanged: the board
+// the cocotb modules (tb/cosim/top_run.py, tb/cosim/top_session.py) drive it unchanged: the board
 // (vl_board_core: de2_top and the echo time base, converted from rtl/ by GHDL), the echo
 // model (echo_model.v), the HD44780 model (hd44780_model.v) and the run counters. The
 // clock `clk` comes from tb/hdl/vl_main.cpp (+clk_hz; rising edge e at (e + 0.5) periods,

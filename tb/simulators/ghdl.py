@@ -1,0 +1,198 @@
+"""GHDL through the cocotb runner: back-end choice, per-design build folders, locking.
+
+Every bench (pytest's and the ``scomp`` command's) builds and runs through
+:func:`build` and :func:`run`, so the VHDL standard flags, the back end and the
+build folders are decided in one place.
+
+* Back end: ``$GHDL_BACKEND`` when set, otherwise ``llvm`` when Debian's
+  ``ghdl-llvm`` is installed (it simulates several times faster), else ``mcode``.
+* Build folders: ``build/ghdl/<backend>/<name>``; one per design and parameter
+  set, so benches can run side by side (pytest -n). A file lock serialises
+  builds of the same folder across processes (``scomp batch``).
+* ``--std=08`` goes to both the build and the run (the runner's build_args do
+  not reach ``ghdl -r``).
+"""
+from __future__ import annotations
+
+import fcntl
+import os
+import shutil
+from collections.abc import Mapping, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+
+from scomp import ROOT
+from scomp.errors import UserError
+
+RTL = ROOT / "rtl"
+TB_HDL = ROOT / "tb" / "hdl"
+
+#: the files of entity scomp, in analysis order (the benches add their top)
+SCOMP_FILES = ("scomp_pkg.vhd", "mif_pkg.vhd", "scomp_ram.vhd", "lpm_mult16.vhd", "lpm_divide16.vhd",
+               "lpm_clshift16.vhd", "scomp.vhd")
+BUILD = ROOT / "build" / "ghdl"
+STD_ARGS = ["--std=08", "-frelaxed"]
+
+
+def available_backends() -> list[str]:
+    """The GHDL back ends installed here (``mcode``, ``llvm``, ``gcc``)."""
+    found = []
+    for name in ("mcode", "llvm", "gcc"):
+        if shutil.which(f"ghdl-{name}") or Path(f"/usr/lib/ghdl/{name}").is_dir():
+            found.append(name)
+    if not found and shutil.which("ghdl"):
+        found.append("default")
+    return found
+
+
+def backend() -> str:
+    """The back end to use: $GHDL_BACKEND, else llvm when present, else mcode."""
+    env = os.environ.get("GHDL_BACKEND")
+    if env:
+        return env
+    have = available_backends()
+    if not have:
+        raise UserError(
+            "GHDL not found: run `make setup` (as root it installs Debian's ghdl), "
+            "or install it yourself, e.g. `sudo apt-get install ghdl ghdl-llvm`"
+        )
+    return "llvm" if "llvm" in have else have[0]
+
+
+def _select_backend() -> str:
+    name = backend()
+    if name != "default":
+        os.environ["GHDL_BACKEND"] = name
+    return name
+
+
+def rtl(*names: str) -> list[Path]:
+    """Paths of files in rtl/ (``"scomp.vhd"``) or tb/hdl/ (``"tb/..."``)."""
+    out = []
+    for n in names:
+        p = TB_HDL / n[3:] if n.startswith("tb/") else RTL / n
+        if not p.exists():
+            raise FileNotFoundError(p)
+        out.append(p)
+    return out
+
+
+@contextmanager
+def _locked(folder: Path):
+    folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / ".lock", "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh, fcntl.LOCK_UN)
+
+
+def build_dir(name: str) -> Path:
+    return BUILD / backend() / name
+
+
+def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = False) -> Path:
+    """Analyse and elaborate ``toplevel`` into build/ghdl/<backend>/<name>; return that folder.
+
+    With ``quiet`` GHDL's output goes to ``build.log`` in that folder; a failed
+    build raises :class:`UserError` naming the log and quoting its end.
+    """
+    from cocotb_tools.runner import get_runner
+
+    _select_backend()
+    folder = build_dir(name)
+    with _locked(folder):
+        runner = get_runner("ghdl")
+        log = folder / "build.log"
+        try:
+            runner.build(
+                sources=[str(s) for s in sources],
+                hdl_toplevel=toplevel,
+                build_args=STD_ARGS,
+                build_dir=str(folder),
+                log_file=str(log) if quiet else None,
+            )
+        except RuntimeError as e:
+            tail = log.read_text(errors="replace").strip().splitlines()[-15:] if quiet and log.exists() else []
+            raise UserError(f"GHDL could not build {toplevel} ({e}); see {log}:\n" + "\n".join(tail)) from None
+    return folder
+
+
+def _bench_env_wins(runner, env: Mapping[str, str]) -> None:
+    """Make the bench's ``env`` override the caller's environment in the simulator.
+
+    cocotb 2.1's runner copies ``extra_env`` and then updates it with
+    ``os.environ``, so a variable the user set (``DIFF_SEED=7 pytest ...``) beat
+    the value a bench passes for one run (tests/hdl/test_scomp_lockstep.py gives each
+    program its own DIFF_SEED: with DIFF_SEED in the shell every program after
+    the first was checked against the wrong one). Re-apply ``env`` last.
+    """
+    set_env = getattr(runner, "_set_env_test", None)
+    if set_env is None:
+        return
+
+    def set_env_then_bench() -> None:
+        set_env()
+        runner.env.update(env)
+
+    runner._set_env_test = set_env_then_bench
+
+
+def run(
+    name: str,
+    toplevel: str,
+    test_module: str,
+    *,
+    parameters: Mapping[str, object] | None = None,
+    testcase: str | Sequence[str] | None = None,
+    extra_env: Mapping[str, str] | None = None,
+    stop_time: str | None = None,
+    vcd: Path | None = None,
+    wave_opt: Path | None = None,
+    results_xml: Path | None = None,
+    log_file: Path | None = None,
+    quiet: bool = False,
+) -> Path:
+    """Run the cocotb ``test_module`` against the design built by :func:`build`.
+
+    Returns the results XML. Under pytest a failing cocotb test fails the
+    pytest test (the runner raises). ``stop_time`` (e.g. ``"10ms"``) is a
+    backstop so a hung bench ends; ``vcd`` dumps the waveforms there, limited
+    to the signals listed in ``wave_opt`` when given. ``log_file`` takes the
+    simulator's whole output instead of the terminal.
+    """
+    from cocotb_tools.runner import get_runner
+
+    _select_backend()
+    folder = build_dir(name)
+    plusargs: list[str] = []
+    if stop_time:
+        plusargs.append(f"--stop-time={stop_time}")
+    if vcd is not None:
+        plusargs.append(f"--vcd={Path(vcd).resolve()}")
+    if wave_opt is not None:
+        plusargs.append(f"--read-wave-opt={Path(wave_opt).resolve()}")
+    # defaults (the caller's environment may override them), then the bench's own variables
+    env = {"COCOTB_TRUST_INERTIAL_WRITES": "1"}
+    if quiet:
+        env.setdefault("COCOTB_LOG_LEVEL", "WARNING")
+    env.update(extra_env or {})
+    if results_xml is None:
+        results_xml = folder / f"{test_module.rsplit('.', 1)[-1]}.{os.getpid()}.results.xml"
+    runner = get_runner("ghdl")
+    _bench_env_wins(runner, dict(extra_env or {}))
+    return runner.test(
+        hdl_toplevel=toplevel,
+        hdl_toplevel_lang="vhdl",
+        test_module=test_module,
+        testcase=testcase,
+        test_args=list(STD_ARGS),
+        plusargs=plusargs,
+        parameters=dict(parameters or {}),
+        extra_env=env,
+        build_dir=str(folder),
+        test_dir=str(folder),
+        results_xml=str(Path(results_xml).resolve()),
+        log_file=str(Path(log_file).resolve()) if log_file is not None else None,
+    )
