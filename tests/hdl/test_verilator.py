@@ -29,7 +29,7 @@ TIMER_LOOP_K = 400
 
 
 def _timer_loop() -> list[int]:
-    from test_run_rtl import TIMER_LOOP
+    from tests.system.test_run_rtl import TIMER_LOOP
 
     return assemble(TIMER_LOOP.format(k=TIMER_LOOP_K)).words
 
@@ -74,7 +74,7 @@ def test_lockstep_random_programs_verilator_vs_iss(tmp_path) -> None:
     """Random programs, seeds 1.., on SCOMP built by Verilator, checked against the ISS at
     every instruction and over all memory at the end (DIFF_INSTRUCTIONS_VL, default 6000)."""
     from tb.models.programs import random_program
-    from test_rtl_diff import _env_int
+    from tests.hdl.test_scomp_lockstep import _env_int
 
     total = _env_int("DIFF_INSTRUCTIONS_VL", 6000)
     per_program = 3000
@@ -128,7 +128,7 @@ def test_run_program_board_identical_on_ghdl_and_verilator() -> None:
 def test_run_program_max_cycles_stops_where_the_iss_stops(max_cycles) -> None:
     from tb.cosim.run_verilator import run_program
     from tb.tools.run import run_iss
-    from test_run_rtl import FOREVER, words
+    from tests.system.test_run_rtl import FOREVER, words
 
     w = words(FOREVER)
     vl = run_program(w, max_cycles, 100_000, phase=0)
