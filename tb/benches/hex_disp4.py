@@ -3,7 +3,7 @@
 Each digit shows the right segments for all 16 values (checked against the
 spec's 16 patterns and the font in :mod:`tb.models.sevenseg` and decoded back to the character), the word is
 latched only on the clock that ends an OUT's strobe clock (wr_i), and reset shows "0000".
-Run by tests/hdl/test_hex_disp4.py.
+Run by tests/hdl/test_benches.py (``-k hex_disp4``).
 """
 from __future__ import annotations
 
@@ -13,7 +13,10 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ReadOnly, RisingEdge, Timer
 
+from tb.benches.iobus import WRITE_STROBE, IoBus
 from tb.models.sevenseg import decode, pattern_of
+
+BENCH = {"top": "hex_disp4", "sources": ["hex_disp.vhd", "hex_disp4.vhd"], "stop_time": "1ms"}
 
 DIGITS = ("hex3_o", "hex2_o", "hex1_o", "hex0_o")   # most significant first
 #: the spec's patterns of 0..F (hex of the pins, bit 6 = g .. bit 0 = a, active low)
@@ -24,37 +27,33 @@ def shown(dut) -> str:
     return "".join(decode(str(getattr(dut, d).value)) for d in DIGITS)
 
 
-async def write(dut, word: int) -> None:
+async def write(bus: IoBus, word: int) -> None:
     """One OUT: data and chip select for exactly one clock."""
-    await RisingEdge(dut.clk_i)
-    dut.data_i.value = word
-    dut.wr_i.value = 1
-    await RisingEdge(dut.clk_i)
-    dut.wr_i.value = 0
-    dut.data_i.value = word ^ 0xFFFF        # the bus moves on; the digits must not follow
+    await bus.write(word)
+    bus.dut.data_i.value = word ^ 0xFFFF    # the bus moves on; the digits must not follow
     await ReadOnly()
 
 
-async def start(dut) -> None:
+async def start(dut) -> IoBus:
     Clock(dut.clk_i, 10, unit="ns").start()
-    dut.wr_i.value = 0
-    dut.data_i.value = 0
+    bus = IoBus(dut, clock=dut.clk_i, ports=WRITE_STROBE)
     dut.rstn_i.value = 0
     await RisingEdge(dut.clk_i)
     await RisingEdge(dut.clk_i)
     dut.rstn_i.value = 1
     await ReadOnly()
+    return bus
 
 
 @cocotb.test()
 async def all_values_on_every_digit(dut):
-    await start(dut)
+    bus = await start(dut)
     assert shown(dut) == "0000", f"after reset: {shown(dut)!r}"
     for k in range(16):
         # digit i (0 = HEX0) shows (k + 5 i) mod 16: over the 16 words every digit sees every value
         nibbles = [(k + 5 * i) % 16 for i in range(4)]
         word = sum(n << (4 * i) for i, n in enumerate(nibbles))
-        await write(dut, word)
+        await write(bus, word)
         for i, n in enumerate(nibbles):
             pins = getattr(dut, f"hex{i}_o").value.to_unsigned()
             assert pins == SPEC_PATTERNS[n] == pattern_of(f"{n:X}"), f"word {word:04X}: HEX{i} pins {pins:07b}, want {pattern_of(f'{n:X}'):07b}"
@@ -64,8 +63,8 @@ async def all_values_on_every_digit(dut):
 
 @cocotb.test()
 async def latch_only_on_chip_select(dut):
-    await start(dut)
-    await write(dut, 0xA5C3)
+    bus = await start(dut)
+    await write(bus, 0xA5C3)
     await Timer(1, unit="ns")
     # data moving without a chip select changes nothing, for many clocks
     for v in (0x1234, 0xFFFF, 0x0000):
@@ -89,7 +88,7 @@ async def latch_only_on_chip_select(dut):
     rng = random.Random(2011)
     for _ in range(50):
         w = rng.randrange(0x10000)
-        await write(dut, w)
+        await write(bus, w)
         assert shown(dut) == f"{w:04X}"
     # reset: back to 0000
     await RisingEdge(dut.clk_i)

@@ -1,5 +1,6 @@
 """cocotb bench: rtl/io_decoder.vhd against the spec's IO map (shared/spec/de2-io-map.md),
-all 256 addresses, for the profile $BOARD_PROFILE. Run by tests/hdl/test_io_decoder.py.
+all 256 addresses, for the profile $BOARD_PROFILE (0 course, 1 seed, 2 seed-fixed).
+Run by tests/hdl/test_benches.py (``-k io_decoder``).
 """
 from __future__ import annotations
 
@@ -7,6 +8,11 @@ import os
 
 import cocotb
 from cocotb.triggers import Timer
+
+from tb.benches.iobus import IoBus, IoPorts
+
+BENCH = {"top": "io_decoder", "sources": ["io_decoder.vhd"], "stop_time": "1ms",
+         "runs": [{"BOARD_PROFILE": 0}, {"BOARD_PROFILE": 1}, {"BOARD_PROFILE": 2}]}
 
 PROFILE = int(os.environ["BOARD_PROFILE"])
 
@@ -39,20 +45,20 @@ async def every_address(dut):
     assert expected(0x07, PROFILE) == set()
     order = [(a * 97 + 13) % 256 for a in range(256)]
     assert sorted(order) == list(range(256))
+    bus = IoBus(dut, ports=IoPorts(data=None, write=None, rdata=None))   # the address phase only
     for addr in order:
-        dut.io_addr_i.value = addr
-        dut.io_cycle_i.value = 0
+        bus.drive(addr, strobe=False)
         await Timer(1, unit="ns")
         assert selected(dut) == set(), f"address {addr:#04x}: a select is high without IO_CYCLE"
-        dut.io_cycle_i.value = 1
+        bus.drive(addr)
         await Timer(1, unit="ns")
         want = expected(addr, PROFILE)
         assert selected(dut) == want, f"profile {PROFILE} address {addr:#04x}: {selected(dut) or 'none'}, want {want or 'none'}"
     # IO_CYCLE held high while the address moves
     for addr in (0x00, 0x05, 0x07, 0x08, 0x8F, 0x90, 0x9F, 0xA0, 0xB7, 0xB8, 0xFF):
-        dut.io_addr_i.value = addr
+        bus.drive(addr)
         await Timer(1, unit="ns")
         assert selected(dut) == expected(addr, PROFILE), f"address {addr:#04x} with the strobe held"
-    dut.io_cycle_i.value = 0
+    bus.idle()
     await Timer(1, unit="ns")
     assert selected(dut) == set()

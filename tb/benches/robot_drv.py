@@ -9,39 +9,30 @@ skipping ``n`` edges is one Timer (Python is not woken per clock).
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, make_dataclass
 
 from cocotb.clock import Clock
 from cocotb.triggers import Timer
 from cocotb.utils import get_sim_time
 
 from scomp.robot_ctrl import NO_ECHO, SonarCtrl, Wheels
+from tb.benches.iobus import IoBus
 
 PERIOD_NS = 10
 
 
 def params() -> tuple[int, int, int]:
-    """(TICK_CLKS, RISE_TICKS, DIVIDER_PHASE) of this run, from the environment the runner sets."""
-    return (int(os.environ.get("RB_TICK_CLKS", "4")), int(os.environ.get("RB_RISE_TICKS", "1000")),
-            int(os.environ.get("RB_PHASE", "0")))
+    """(TICK_CLKS, RISE_TICKS, DIVIDER_PHASE) of this run: the generics, which the runner
+    (tests/hdl/test_benches.py) also puts in the environment."""
+    return (int(os.environ.get("TICK_CLKS", "4")), int(os.environ.get("RISE_TICKS", "1000")),
+            int(os.environ.get("DIVIDER_PHASE", "0")))
 
 
-@dataclass
-class Obs:
-    """What the bench shows after an edge (the same fields from HDL and model)."""
-    sel: int
-    init: int
-    echo: int
-    sonaren: int
-    phase: int
-    active: int
-    pings: int
-    lpwm: int
-    rpwm: int
-    lvelcmd: int
-    rvelcmd: int
-    lvel: int
-    rvel: int
+#: outputs of tb/hdl/robot_bench.vhd read as plain numbers from port ``<name>_o``
+PLAIN_OUTPUTS = ("sel", "init", "echo", "sonaren", "phase", "active", "pings", "lvelcmd", "rvelcmd", "lvel", "rvel")
+#: what the bench shows after an edge (the same fields from HDL and model); lpwm/rpwm are
+#: the signed drives (duty, negative when ``*_dir_o`` is 1)
+Obs = make_dataclass("Obs", [(name, int) for name in (*PLAIN_OUTPUTS, "lpwm", "rpwm")])
 
 
 class Bench:
@@ -63,9 +54,7 @@ class Bench:
         d.clk_i.value = 0
         d.rstn_i.value = 0 if reset else 1
         d.io_addr_i.value = 0
-        d.io_cycle_i.value = 0
-        d.io_write_i.value = 0
-        d.io_data_i.value = 0
+        self.bus = IoBus(d, period_ns=PERIOD_NS)     # stands between edges, as this driver does
         d.lcount_i.value = 0
         d.rcount_i.value = 0
         for i in range(8):
@@ -118,33 +107,15 @@ class Bench:
         getattr(self.dut, f"echo{i}_ticks_i").value = ticks & 0xFFFF
 
     # ---- IO, reset (each takes one edge) ---------------------------------------------
-    def _io(self, addr: int, write: bool, data: int = 0) -> None:
-        d = self.dut
-        d.io_addr_i.value = addr
-        d.io_cycle_i.value = 1
-        d.io_write_i.value = 1 if write else 0
-        d.io_data_i.value = data & 0xFFFF
-
-    def _io_off(self) -> None:
-        d = self.dut
-        d.io_cycle_i.value = 0
-        d.io_write_i.value = 0
-        d.io_data_i.value = 0
-
     async def out(self, addr: int, data: int) -> None:
         """An OUT whose strobe clock ends at edge ``e``."""
-        self._io(addr, True, data)
-        await self.edges(1)
-        self._io_off()
+        await self.bus.write(data, addr)
+        self.e += 1
 
     async def inp(self, addr: int) -> int:
         """An IN whose strobe clock ends at edge ``e``: the bus value the CPU takes there."""
-        self._io(addr, False)
-        await Timer(2, unit="ns")
-        value = int(self.dut.rdata_o.value)
-        await Timer(PERIOD_NS - 2, unit="ns")
+        value = await self.bus.read(addr)
         self.e += 1
-        self._io_off()
         return value
 
     async def reset(self) -> None:
@@ -156,15 +127,12 @@ class Bench:
     def obs(self) -> Obs:
         d = self.dut
 
-        def drive(duty, direction) -> int:
-            v = int(duty.value)
-            return -v if int(direction.value) else v
+        def drive(side: str) -> int:
+            duty = int(getattr(d, f"{side}_duty_o").value)
+            return -duty if int(getattr(d, f"{side}_dir_o").value) else duty
 
-        return Obs(sel=int(d.sel_o.value), init=int(d.init_o.value), echo=int(d.echo_o.value),
-                   sonaren=int(d.sonaren_o.value), phase=int(d.phase_o.value), active=int(d.active_o.value),
-                   pings=int(d.pings_o.value), lpwm=drive(d.lpwm_duty_o, d.lpwm_dir_o),
-                   rpwm=drive(d.rpwm_duty_o, d.rpwm_dir_o), lvelcmd=int(d.lvelcmd_o.value),
-                   rvelcmd=int(d.rvelcmd_o.value), lvel=int(d.lvel_o.value), rvel=int(d.rvel_o.value))
+        return Obs(**{name: int(getattr(d, f"{name}_o").value) for name in PLAIN_OUTPUTS},
+                   lpwm=drive("lpwm"), rpwm=drive("rpwm"))
 
 
 @dataclass

@@ -5,13 +5,19 @@ a step response with a simple motor plant matched to the unit at every 10 Hz edg
 low-byte commands 0x00E7 / 0x0080 / 0x0100, the right wheel's negation, the 2011 clamps
 (+1024, the err < -1024 test, 3 x integral wrapping, +-4095), V as 12 bits, the measurement
 floor(V / 64), a command acting at the next 10 Hz edge, live LPOS/RPOS halves with a carry
-between two INs, KEY0. Run by tests/hdl/test_robot_io.py.
+between two INs, KEY0. Run by tests/hdl/test_benches.py (``-k robot_io``), each test in its own
+simulation; 100 ticks per 10 Hz period (the wheels do not depend on the ratio) so that a few
+hundred 10 Hz windows stay quick.
 """
 from __future__ import annotations
 
 import cocotb
 
 from tb.benches.robot_drv import Bench
+
+BENCH = {"top": "robot_bench", "sources": ["vel_control.vhd", "robot_io.vhd", "sonar.vhd", "tb/echo_model.vhd", "tb/robot_bench.vhd"],
+         "stop_time": "100ms", "each_test_alone": True,
+         "runs": [{"TICK_CLKS": 4, "RISE_TICKS": 100, "DIVIDER_PHASE": 37}]}
 
 LPOSLOW, LPOSHIGH, LVEL, LVELCMD = 0x80, 0x81, 0x82, 0x83
 RPOSLOW, RPOSHIGH, RVEL, RVELCMD = 0x88, 0x89, 0x8A, 0x8B
@@ -90,23 +96,23 @@ async def step_response(dut):
 
 
 @cocotb.test()
-async def low_byte_commands_and_negation(dut):
+@cocotb.parametrize((("word", "cmd"), [(0x00E7, -25), (0x0080, 0), (0x0100, 0), (0xFF19, 25), (0x007F, 127),
+                                       (0x0081, -127)]))
+async def low_byte_commands_and_negation(dut, word: int, cmd: int):
+    """The low byte is the signed command (0x80 is 0); the right wheel negated inside; from KEY0."""
     b = Bench(dut)
     await b.start()
-    cases = [(0x00E7, -25), (0x0080, 0), (0x0100, 0), (0xFF19, 25), (0x007F, 127), (0x0081, -127)]
-    for word, cmd in cases:
-        await b.reset()
-        await b.out(LVELCMD, word)
-        await b.out(RVELCMD, word)
-        assert b.obs().lvelcmd == word and b.obs().rvelcmd == word      # the raw word is latched
-        await window(b, 0, 0)
-        # V = 0, integral 0: drive = 16 cmd + 9 cmd + 3 cmd = 28 cmd (clamped)
-        want = max(-4095, min(4095, 28 * cmd))
-        o = b.obs()
-        assert o.lpwm == want, (hex(word), o.lpwm, want)
-        assert o.rpwm == -want, (hex(word), o.rpwm, -want)                # right: negated inside
-        assert int(dut.lpwm_duty_o.value) == abs(want) and int(dut.lpwm_dir_o.value) == (want < 0)
-        assert await b.inp(LVELCMD) == 0 and await b.inp(RVELCMD) == 0
+    await b.out(LVELCMD, word)
+    await b.out(RVELCMD, word)
+    assert b.obs().lvelcmd == word and b.obs().rvelcmd == word      # the raw word is latched
+    await window(b, 0, 0)
+    # V = 0, integral 0: drive = 16 cmd + 9 cmd + 3 cmd = 28 cmd (clamped)
+    want = max(-4095, min(4095, 28 * cmd))
+    o = b.obs()
+    assert o.lpwm == want, (hex(word), o.lpwm, want)
+    assert o.rpwm == -want, (hex(word), o.rpwm, -want)                # right: negated inside
+    assert int(dut.lpwm_duty_o.value) == abs(want) and int(dut.lpwm_dir_o.value) == (want < 0)
+    assert await b.inp(LVELCMD) == 0 and await b.inp(RVELCMD) == 0
     await b.edges(1)
 
 

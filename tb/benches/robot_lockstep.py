@@ -6,7 +6,7 @@ pinged transducer when a ping starts (as the plant does) and sometimes changed m
 After every edge where anything can change (ticks, 10 Hz edges, IO, reset, input changes)
 the bench's outputs (sel, init, echo line, phase, active, pings, SONAREN, both drives,
 commands, LVEL/RVEL) must equal the model's, and every IN must read the same.
-Run by tests/hdl/test_robot_lockstep.py.
+Run by tests/hdl/test_benches.py (``-k robot_lockstep``).
 """
 from __future__ import annotations
 
@@ -16,6 +16,17 @@ import random
 import cocotb
 
 from tb.benches.robot_drv import Bench, Model
+
+BENCH = {
+    "top": "robot_bench", "sources": ["vel_control.vhd", "robot_io.vhd", "sonar.vhd", "tb/echo_model.vhd", "tb/robot_bench.vhd"],
+    "stop_time": "100ms", "env": {"RB_SCENARIOS": "4"},
+    "runs": [{"TICK_CLKS": 4, "RISE_TICKS": 1000, "DIVIDER_PHASE": 0, "env": {"RB_SEED": "1"}},
+             {"TICK_CLKS": 3, "RISE_TICKS": 1000, "DIVIDER_PHASE": 7, "env": {"RB_SEED": "2"}},
+             {"TICK_CLKS": 5, "RISE_TICKS": 1000, "DIVIDER_PHASE": 4999, "env": {"RB_SEED": "3"}},
+             {"TICK_CLKS": 4, "RISE_TICKS": 1000, "DIVIDER_PHASE": 123, "env": {"RB_SEED": "4"}},
+             # 3 ticks per 10 Hz period: ~1000 controller steps
+             {"TICK_CLKS": 4, "RISE_TICKS": 3, "DIVIDER_PHASE": 5, "env": {"RB_SEED": "5"}}],
+}
 
 ADDRS_IN = [0x80, 0x81, 0x82, 0x83, 0x84, 0x88, 0x89, 0x8A, 0x8B, 0x8F] + list(range(0xA0, 0xB8))
 CMD_WORDS = [0x00E7, 0x0080, 0x0100, 0x007F, 0x0081, 0xFF81, 0x0000, 0x0040, 0x00C0, 0x1234]

@@ -4,7 +4,7 @@ The Python HD44780 (:mod:`tb.models.hd44780`) watches the pins (woken per pin ch
 the clock is VHDL's) beside the VHDL model; the text is decoded from the pins by
 both, with entry mode 04 (decrement), and neither may see a timing violation.
 $CLK_HZ, $DIVIDER_PHASE and $BOARD_PROFILE (0 course, 1 seed, 2 seed-fixed) are
-the bench's generics. Run by tests/hdl/test_slcd.py.
+the bench's generics. Run by tests/hdl/test_benches.py (``-k slcd``).
 """
 from __future__ import annotations
 
@@ -14,7 +14,17 @@ import cocotb
 from cocotb.triggers import First, ReadOnly, RisingEdge, Timer, ValueChange
 from cocotb.utils import get_sim_time
 
+from tb.benches.iobus import WRITE_STROBE, IoBus
 from tb.models.hd44780 import HD44780, text_of_bits
+
+BENCH = {
+    "top": "lcd_bench", "sources": ["timebase.vhd", "slcd.vhd", "tb/hd44780_model.vhd", "tb/lcd_bench.vhd"],
+    "stop_time": "5sec",
+    # each profile at 100 kHz (two divider phases) and 1 MHz; seed-fixed at the DE2's 12.5 MHz too
+    "sweep": [("BOARD_PROFILE", [0, 1, 2]),
+              (("CLK_HZ", "DIVIDER_PHASE"), [(100_000, 0), (100_000, 7_777), (1_000_000, 54_321)])],
+    "runs": [{"CLK_HZ": 12_500_000, "BOARD_PROFILE": 2, "DIVIDER_PHASE": 1_234_567}],
+}
 
 CLK_HZ = int(os.environ["CLK_HZ"])
 PROFILE = int(os.environ["BOARD_PROFILE"])
@@ -84,13 +94,8 @@ async def frames(dut, n: int) -> None:
 
 
 async def write(dut, word: int) -> None:
-    """An OUT to LCD: wr_i and the data for one clock."""
-    await RisingEdge(dut.clk_o)
-    dut.data_i.value = word
-    dut.wr_i.value = 1
-    await RisingEdge(dut.clk_o)
-    dut.wr_i.value = 0
-    dut.data_i.value = 0
+    """An OUT to LCD: wr_i and the data for one clock (the clock is VHDL's)."""
+    await IoBus(dut, clock=dut.clk_o, ports=WRITE_STROBE).write(word)
 
 
 def check(dut, pins: Pins, want1: str, what: str) -> None:
@@ -104,7 +109,7 @@ def check(dut, pins: Pins, want1: str, what: str) -> None:
 async def start(dut) -> tuple[Pins, float]:
     """Reset for two clocks; returns the monitor and the time of the first clock edge out of reset."""
     pins = Pins(dut)
-    dut.wr_i.value = 0
+    IoBus(dut, ports=WRITE_STROBE).idle()
     dut.live_i.value = 0
     dut.rstn_i.value = 0
     pins.base = dut.writes_o.value.to_unsigned()   # the VHDL model lives on across tests

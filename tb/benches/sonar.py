@@ -2,7 +2,8 @@
 in tb/hdl/robot_bench.vhd. Expectations are written out here (not taken from the Python model):
 ping order for several enable masks, tick-exact INIT / listening / capture, raw and 17 x raw - 50
 at 103 and 6733 mm, no echo, the echo-delay contract end to end, disabling mid-ping, stale DIST,
-disabled sonars, alarm flags, KEY0. Run by tests/hdl/test_sonar_rtl.py.
+disabled sonars, alarm flags, KEY0. Run by tests/hdl/test_benches.py (``-k sonar``), each test in
+its own simulation (each starts from power-up).
 """
 from __future__ import annotations
 
@@ -12,6 +13,10 @@ import time
 import cocotb
 
 from tb.benches.robot_drv import Bench
+
+BENCH = {"top": "robot_bench", "sources": ["vel_control.vhd", "robot_io.vhd", "sonar.vhd", "tb/echo_model.vhd", "tb/robot_bench.vhd"],
+         "stop_time": "200ms", "each_test_alone": True,
+         "sweep": [("RISE_TICKS", [1000]), (("TICK_CLKS", "DIVIDER_PHASE"), [(4, 0), (3, 2)])]}
 
 RAW0, DIST0, ALARM, ECHO, SONAREN = 0xA0, 0xA8, 0xB0, 0xB1, 0xB2
 LVELCMD_ADDR = 0x83

@@ -4,7 +4,7 @@ With T = CLK_HZ/10_000, P = CLK_HZ/10 and e the index of a rising clock edge
 (edge e at (e + 0.5) periods): tick_10khz_o is high in the clock ending at edge e
 iff (e + DIVIDER_PHASE) mod T = 0, rise_10hz_o iff ... mod P = 0, fall_10hz_o iff
 ... mod P = P/2. Checked over 2.5 periods of the 10 Hz, every clock's value read
-as the set of edges at which each output is high. Run by tests/hdl/test_timer.py.
+as the set of edges at which each output is high. Run by tests/hdl/test_benches.py (``-k timebase``).
 """
 from __future__ import annotations
 
@@ -14,6 +14,9 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import ReadOnly, RisingEdge, Timer, ValueChange
 
+BENCH = {"top": "timebase", "sources": ["timebase.vhd"], "stop_time": "2sec",
+         "sweep": [(("CLK_HZ", "DIVIDER_PHASE"), [(100_000, 0), (100_000, 9_999), (1_000_000, 0),
+                                                  (1_000_000, 54_321)])]}
 CLK_HZ = int(os.environ["CLK_HZ"])
 PHASE = int(os.environ["DIVIDER_PHASE"])
 T = CLK_HZ // 10_000

@@ -4,7 +4,8 @@ The count increments at each fall_10hz clock end (edge e with (e + DIVIDER_PHASE
 mod P = P/2), an OUT clears it at the end of its strobe clock (the clear wins over a
 10 Hz edge in the same clock), KEY0 clears it, and neither touches the divider: the
 first increment after an OUT comes 0-100 ms later (never 0, at most 100 ms), then
-one every 100 ms on the same grid as before. Run by tests/hdl/test_timer.py.
+one every 100 ms on the same grid as before. Run by tests/hdl/test_benches.py (``-k timer``):
+several phases at 100 kHz, the first tick 0-100 ms after an OUT.
 """
 from __future__ import annotations
 
@@ -15,6 +16,9 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import First, ReadOnly, RisingEdge, Timer, ValueChange
 
+BENCH = {"top": "timer_bench", "sources": ["timebase.vhd", "timer.vhd", "tb/timer_bench.vhd"],
+         "stop_time": "20sec",
+         "sweep": [("CLK_HZ", [100_000]), ("DIVIDER_PHASE", [0, 1, 4_999, 5_000, 7_321, 9_999])]}
 CLK_HZ = int(os.environ["CLK_HZ"])
 PHASE = int(os.environ["DIVIDER_PHASE"])
 P = CLK_HZ // 10

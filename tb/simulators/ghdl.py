@@ -11,6 +11,11 @@ build folders are decided in one place.
   builds of the same folder across processes (``scomp batch``).
 * ``--std=08`` goes to both the build and the run (the runner's build_args do
   not reach ``ghdl -r``).
+* A bench's ``extra_env`` wins over the caller's environment (:func:`runner_test`);
+  ``waves=`` dumps FST, GHW or VCD by the file's suffix (:func:`wave_plusargs`).
+* Public cocotb API only (``cocotb_tools.runner``: ``build``, ``test`` with
+  ``test_args``, ``plusargs``, ``extra_env``); cocotb is pinned to the tested
+  minor in pyproject.toml.
 """
 from __future__ import annotations
 
@@ -119,24 +124,43 @@ def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = Fa
     return folder
 
 
-def _bench_env_wins(runner, env: Mapping[str, str]) -> None:
-    """Make the bench's ``env`` override the caller's environment in the simulator.
+@contextmanager
+def _bench_env_first(env: Mapping[str, str]):
+    """Take the bench's variable names out of ``os.environ`` for the duration of a run."""
+    saved = {k: os.environ.pop(k) for k in env if k in os.environ}
+    try:
+        yield
+    finally:
+        os.environ.update(saved)
+
+
+def runner_test(runner, bench_env: Mapping[str, str], **test_kwargs) -> Path:
+    """``runner.test(**test_kwargs)`` with the bench's variables (``bench_env``) winning.
 
     cocotb 2.1's runner copies ``extra_env`` and then updates it with
     ``os.environ``, so a variable the user set (``DIFF_SEED=7 pytest ...``) beat
     the value a bench passes for one run (tests/hdl/test_scomp_lockstep.py gives each
     program its own DIFF_SEED: with DIFF_SEED in the shell every program after
-    the first was checked against the wrong one). Re-apply ``env`` last.
+    the first was checked against the wrong one). The runner has no public way
+    to change that order, so the bench's names are left out of ``os.environ``
+    while ``runner.test`` builds the simulator's environment (they are put
+    back after); only public API is used. tests/hdl/test_ghdl.py fails if the
+    user's variable wins again. ``test_kwargs["extra_env"]`` must hold
+    ``bench_env``. Used by :func:`run` and tb/simulators/verilator.py.
     """
-    set_env = getattr(runner, "_set_env_test", None)
-    if set_env is None:
-        return
+    with _bench_env_first(bench_env):
+        return runner.test(**test_kwargs)
 
-    def set_env_then_bench() -> None:
-        set_env()
-        runner.env.update(env)
 
-    runner._set_env_test = set_env_then_bench
+def wave_plusargs(waves: Path, wave_opt: Path | None = None) -> list[str]:
+    """GHDL's run options that dump the waves to ``waves``: FST for ``.fst``, GHW for
+    ``.ghw``, else VCD; only the signals listed in ``wave_opt`` when given."""
+    path = Path(waves).resolve()
+    kind = {".fst": "fst", ".ghw": "wave"}.get(path.suffix, "vcd")
+    args = [f"--{kind}={path}"]
+    if wave_opt is not None:
+        args.append(f"--read-wave-opt={Path(wave_opt).resolve()}")
+    return args
 
 
 def run(
@@ -146,8 +170,10 @@ def run(
     *,
     parameters: Mapping[str, object] | None = None,
     testcase: str | Sequence[str] | None = None,
+    test_filter: str | None = None,
     extra_env: Mapping[str, str] | None = None,
     stop_time: str | None = None,
+    waves: Path | None = None,
     vcd: Path | None = None,
     wave_opt: Path | None = None,
     results_xml: Path | None = None,
@@ -157,10 +183,15 @@ def run(
     """Run the cocotb ``test_module`` against the design built by :func:`build`.
 
     Returns the results XML. Under pytest a failing cocotb test fails the
-    pytest test (the runner raises). ``stop_time`` (e.g. ``"10ms"``) is a
-    backstop so a hung bench ends; ``vcd`` dumps the waveforms there, limited
-    to the signals listed in ``wave_opt`` when given. ``log_file`` takes the
-    simulator's whole output instead of the terminal.
+    pytest test (the runner raises). ``testcase`` names cocotb tests (the
+    runner's matching); ``test_filter`` is a regular expression on the tests'
+    full names (``@cocotb.parametrize`` adds ``/name=value`` to them).
+    ``extra_env`` is the bench's: it wins over the caller's environment
+    (:func:`runner_test`). ``stop_time`` (e.g. ``"10ms"``) is a backstop so a
+    hung bench ends; ``waves`` dumps the waveforms there (FST for ``.fst``,
+    VCD for ``.vcd``: :func:`wave_plusargs`; ``vcd`` is the older spelling),
+    limited to the signals listed in ``wave_opt`` when given. ``log_file``
+    takes the simulator's whole output instead of the terminal.
     """
     from cocotb_tools.runner import get_runner
 
@@ -169,10 +200,8 @@ def run(
     plusargs: list[str] = []
     if stop_time:
         plusargs.append(f"--stop-time={stop_time}")
-    if vcd is not None:
-        plusargs.append(f"--vcd={Path(vcd).resolve()}")
-    if wave_opt is not None:
-        plusargs.append(f"--read-wave-opt={Path(wave_opt).resolve()}")
+    if waves is not None or vcd is not None:
+        plusargs += wave_plusargs(waves if waves is not None else vcd, wave_opt)
     # defaults (the caller's environment may override them), then the bench's own variables
     env = {"COCOTB_TRUST_INERTIAL_WRITES": "1"}
     if quiet:
@@ -180,13 +209,13 @@ def run(
     env.update(extra_env or {})
     if results_xml is None:
         results_xml = folder / f"{test_module.rsplit('.', 1)[-1]}.{os.getpid()}.results.xml"
-    runner = get_runner("ghdl")
-    _bench_env_wins(runner, dict(extra_env or {}))
-    return runner.test(
+    return runner_test(
+        get_runner("ghdl"), dict(extra_env or {}),
         hdl_toplevel=toplevel,
         hdl_toplevel_lang="vhdl",
         test_module=test_module,
         testcase=testcase,
+        test_filter=test_filter,
         test_args=list(STD_ARGS),
         plusargs=plusargs,
         parameters=dict(parameters or {}),

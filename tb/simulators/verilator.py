@@ -400,9 +400,7 @@ def run(name: str, top_module: str, test_module: str, *, testcase: str | Sequenc
     env.update(extra_env or {})
     if results_xml is None:
         results_xml = folder / f"{test_module.rsplit('.', 1)[-1]}.{os.getpid()}.results.xml"
-    runner = get_runner("verilator")
-    ghdl._bench_env_wins(runner, dict(extra_env or {}))
-    return runner.test(
+    return ghdl.runner_test(get_runner("verilator"), dict(extra_env or {}),
         hdl_toplevel=top_module,
         hdl_toplevel_lang="verilog",
         test_module=test_module,
