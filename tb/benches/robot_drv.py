@@ -8,6 +8,7 @@ skipping ``n`` edges is one Timer (Python is not woken per clock).
 """
 from __future__ import annotations
 
+import functools
 import os
 from dataclasses import dataclass, field, make_dataclass
 
@@ -133,6 +134,21 @@ class Bench:
 
         return Obs(**{name: int(getattr(d, f"{name}_o").value) for name in PLAIN_OUTPUTS},
                    lpwm=drive("lpwm"), rpwm=drive("rpwm"))
+
+
+def with_bench(body=None, *, reset: bool = True):
+    """``@with_bench`` under ``@cocotb.test()``: the body ``async def body(b: Bench, **params)``
+    gets a started :class:`Bench` (KEY0 for its first clock; ``reset=False``: the power-up
+    state) and the test ends one edge after it (on a Timer, never right after an edge)."""
+    def wrap(body):
+        @functools.wraps(body)
+        async def test(dut, **params) -> None:
+            b = Bench(dut)
+            await b.start(reset=reset)
+            await body(b, **params)
+            await b.edges(1)
+        return test
+    return wrap(body) if body is not None else wrap
 
 
 @dataclass

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import cocotb
 
-from tb.benches.robot_drv import Bench
+from tb.benches.robot_drv import Bench, with_bench
 
 BENCH = {"top": "robot_bench", "sources": ["vel_control.vhd", "robot_io.vhd", "sonar.vhd", "tb/echo_model.vhd", "tb/robot_bench.vhd"],
          "stop_time": "100ms", "each_test_alone": True,
@@ -68,10 +68,9 @@ def check(b: Bench, left: RefWheel, right: RefWheel, where: str) -> None:
 
 
 @cocotb.test()
-async def step_response(dut):
+@with_bench
+async def step_response(b: Bench):
     """LVELCMD = RVELCMD = 0x40 from rest, a first-order motor; every 10 Hz edge to the unit."""
-    b = Bench(dut)
-    await b.start()
     left, right = RefWheel(False), RefWheel(True)
     await b.out(LVELCMD, 0x40)
     await b.out(RVELCMD, 0x0040)
@@ -92,16 +91,15 @@ async def step_response(dut):
     assert abs(s16(b.obs().lvel) - 0x40) <= 2 and abs(s16(b.obs().rvel) + 0x40) <= 2   # settled
     assert drives[0] == 16 * 64 + 9 * 64 + 3 * 64          # the first edge: V = 0
     assert max(drives) > drives[-1]
-    await b.edges(1)
 
 
 @cocotb.test()
 @cocotb.parametrize((("word", "cmd"), [(0x00E7, -25), (0x0080, 0), (0x0100, 0), (0xFF19, 25), (0x007F, 127),
                                        (0x0081, -127)]))
-async def low_byte_commands_and_negation(dut, word: int, cmd: int):
+@with_bench
+async def low_byte_commands_and_negation(b: Bench, word: int, cmd: int):
     """The low byte is the signed command (0x80 is 0); the right wheel negated inside; from KEY0."""
-    b = Bench(dut)
-    await b.start()
+    dut = b.dut
     await b.out(LVELCMD, word)
     await b.out(RVELCMD, word)
     assert b.obs().lvelcmd == word and b.obs().rvelcmd == word      # the raw word is latched
@@ -113,13 +111,11 @@ async def low_byte_commands_and_negation(dut, word: int, cmd: int):
     assert o.rpwm == -want, (hex(word), o.rpwm, -want)                # right: negated inside
     assert int(dut.lpwm_duty_o.value) == abs(want) and int(dut.lpwm_dir_o.value) == (want < 0)
     assert await b.inp(LVELCMD) == 0 and await b.inp(RVELCMD) == 0
-    await b.edges(1)
 
 
 @cocotb.test()
-async def command_acts_at_next_edge(dut):
-    b = Bench(dut)
-    await b.start()
+@with_bench
+async def command_acts_at_next_edge(b: Bench):
     await window(b, 0, 0)
     assert b.obs().lpwm == 0
     await b.edges(5)
@@ -136,14 +132,12 @@ async def command_acts_at_next_edge(dut):
     await window(b)
     # cmd 0: err 0, integral 20: drive = 60
     assert b.obs().lpwm == 60
-    await b.edges(1)
 
 
 @cocotb.test()
-async def clamps_of_2011(dut):
+@with_bench
+async def clamps_of_2011(b: Bench):
     """+1024 from above; err < -1024 tested instead of the integral; 3 x integral wraps; +-4095."""
-    b = Bench(dut)
-    await b.start()
     left, right = RefWheel(False), RefWheel(True)
     lc = 0
     # stalled wheel, cmd 10: the integral climbs by 10 and sticks at 1024
@@ -209,13 +203,11 @@ async def clamps_of_2011(dut):
         seen.append(b.obs().lpwm)
     assert left.integral == -11200
     assert seen[108] == -4095 and seen[109] == 4095          # 3 x -11000 wraps to +32536
-    await b.edges(1)
 
 
 @cocotb.test()
-async def measurement_and_live_positions(dut):
-    b = Bench(dut)
-    await b.start()
+@with_bench
+async def measurement_and_live_positions(b: Bench):
     base_l, base_r = 0x1234_0000, 0x0000_0010
     b.set_counts(base_l, base_r)
     await b.reset()                               # KEY0 latches the offsets
@@ -260,4 +252,3 @@ async def measurement_and_live_positions(dut):
     # integrator cleared, cmd 0, the loop acts on this window's V = 10: err -10, integral -10
     assert (b.obs().lpwm, b.obs().rpwm) == (-9 * 10 - 3 * 10, 9 * 10 + 3 * 10)
     assert await b.inp(0x84) == 0 and await b.inp(0x8F) == 0
-    await b.edges(1)

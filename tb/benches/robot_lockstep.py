@@ -149,6 +149,6 @@ async def lockstep_random_scenarios(dut):
         p0 = model.sonar.pings
         total += await _scenario(bench, model, rng, length)
         pings += (model.sonar.pings - p0) & 0xFFFF
-    dut._log.warning("lockstep seed %d: %d scenarios, %d edges compared, %d pings, %d edges, "
+    cocotb.log.warning("lockstep seed %d: %d scenarios, %d edges compared, %d pings, %d edges, "
                      "lowest integral %d", seed, scenarios, total, pings, bench.e, _scenario.lowest)
     assert pings > 0 and total > 1000

@@ -26,7 +26,7 @@ from cocotb.triggers import Timer
 from scomp import isa
 from scomp.disasm import disassemble
 from scomp.iss import Iss
-from tb.benches.scomp import ScompTB
+from tb.benches.scomp_harness import ScompTB
 from tb.models.programs import RunPolicy, TestDevice, corner_programs, random_program
 
 
@@ -113,7 +113,7 @@ async def lockstep_random(dut) -> None:
         with open(summary_path, "w") as fh:
             json.dump(summary, fh)
         await Timer(1, unit="ns")     # never end right after a VHDL clock edge (GHDL would run on)
-    dut._log.info("seed %d: %d instructions, %d cycles, %d resets (%d halts): no mismatch",
+    cocotb.log.info("seed %d: %d instructions, %d cycles, %d resets (%d halts): no mismatch",
                   seed, n, cycles_done, summary["resets"], summary["halts"])
 
 

@@ -151,7 +151,7 @@ async def init_sequence_and_refresh(dut):
     assert abs(frame[5].t_ns - frame[0].t_ns - 1_000_000) <= 1
     assert abs(frame[10].t_ns - frame[5].t_ns - 1_000_000) <= 1
     check(dut, pins, line1(word_text(PROFILE)), "after reset")
-    dut._log.info("profile %d: first E rise %.4f ms after reset, first text at %.4f ms",
+    cocotb.log.info("profile %d: first E rise %.4f ms after reset, first text at %.4f ms",
                   PROFILE, first / 1e6, (frame[4].t_ns - t0) / 1e6)
     await Timer(1, unit="ns")
 

@@ -12,7 +12,7 @@ import time
 
 import cocotb
 
-from tb.benches.robot_drv import Bench
+from tb.benches.robot_drv import Bench, with_bench
 
 BENCH = {"top": "robot_bench", "sources": ["vel_control.vhd", "robot_io.vhd", "sonar.vhd", "tb/echo_model.vhd", "tb/robot_bench.vhd"],
          "stop_time": "200ms", "each_test_alone": True,
@@ -64,9 +64,9 @@ async def idle(b: Bench) -> None:
 
 
 @cocotb.test()
-async def ping_order_masks(dut):
-    b = Bench(dut)
-    await b.start(reset=False)
+@with_bench(reset=False)
+async def ping_order_masks(b: Bench):
+    dut = b.dut
     # power-up: last selected = 0, so enabling 0x03 pings 1 first
     await enable(b, 0x03)
     assert await ping_order(b, 5) == [1, 0, 1, 0, 1]
@@ -96,14 +96,13 @@ async def ping_order_masks(dut):
     assert int(dut.sonaren_o.value) == 0 and int(dut.active_o.value) == 0 and int(dut.sel_o.value) == 0
     await enable(b, 0x03)
     assert await ping_order(b, 2) == [1, 0]
-    await b.ticks(1)
 
 
 @cocotb.test()
-async def tick_exact_ping(dut):
+@with_bench
+async def tick_exact_ping(b: Bench):
     """The first ping starts at the first tick after the OUT; INIT at 101; capture raw = m - 101."""
-    b = Bench(dut)
-    await b.start()
+    dut = b.dut
     b.set_echo(0, 50)
     # an OUT placed exactly on a tick edge: that tick still sees SONAREN = 0
     await b.to_edge(b.next_tick())
@@ -141,14 +140,12 @@ async def tick_exact_ping(dut):
     assert await b.inp(RAW0) == 50                         # still the last ping's value
     await to_phase(b, 110)
     assert await b.inp(RAW0) == 9 and await b.inp(DIST0) == 103
-    await b.ticks(1)
 
 
 @cocotb.test()
-async def echo_delay_contract(dut):
+@with_bench
+async def echo_delay_contract(b: Bench):
     """d ticks after INIT -> raw = max(d, 9) for d <= 399, no echo otherwise; DIST = 17 raw - 50."""
-    b = Bench(dut)
-    await b.start()
     rounds = [[0, 1, 8, 9, 10, 57, 398, 399], [400, 401, 1000, NONE, 200, 300, 12, 2]]
     await enable(b, 0xFF)
     await ping_order(b, 1)                                  # first ping: sonar 1 (after 0)
@@ -165,13 +162,11 @@ async def echo_delay_contract(dut):
         assert await b.inp(ECHO) == flags
     # the extremes by name
     assert 17 * 9 - 50 == 103 and 17 * 399 - 50 == 6733
-    await b.ticks(1)
 
 
 @cocotb.test()
-async def no_echo_written_at_501(dut):
-    b = Bench(dut)
-    await b.start()
+@with_bench
+async def no_echo_written_at_501(b: Bench):
     b.set_echo(2, 100)
     await enable(b, 0x04)
     await ping_order(b, 1)
@@ -187,13 +182,12 @@ async def no_echo_written_at_501(dut):
     assert phase(b) == 0
     assert await b.inp(RAW0 + 2) == NONE and await b.inp(DIST0 + 2) == NONE
     assert await b.inp(ECHO) == 0
-    await b.ticks(1)
 
 
 @cocotb.test()
-async def disable_mid_ping_and_stale(dut):
-    b = Bench(dut)
-    await b.start()
+@with_bench
+async def disable_mid_ping_and_stale(b: Bench):
+    dut = b.dut
     for i in range(8):
         b.set_echo(i, 20 + 10 * i)
     await enable(b, 0x06)
@@ -232,7 +226,6 @@ async def disable_mid_ping_and_stale(dut):
     assert await b.inp(DIST0 + 1) == 17 * 30 - 50 and await b.inp(DIST0 + 2) == 17 * 40 - 50
     await enable(b, 0x02)                              # re-enabled: stored values show again
     assert await b.inp(RAW0 + 1) == 30 and await b.inp(ALARM) == 0   # alarm distance cleared
-    await b.ticks(1)
 
 
 @cocotb.test(skip=os.environ.get("RB_SPEED") is None)
@@ -249,5 +242,5 @@ async def speed(dut):
     t0 = time.perf_counter()
     await b.edges(n)
     wall = time.perf_counter() - t0
-    dut._log.warning("speed: %d clocks in %.3f s = %.0f clocks/s (TICK_CLKS %d, mask 0x%02X)", n, wall, n / wall,
+    cocotb.log.warning("speed: %d clocks in %.3f s = %.0f clocks/s (TICK_CLKS %d, mask 0x%02X)", n, wall, n / wall,
                      b.T, int(os.environ.get("RB_SPEED_MASK", "255")))

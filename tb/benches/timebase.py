@@ -12,7 +12,7 @@ import os
 
 import cocotb
 from cocotb.clock import Clock
-from cocotb.triggers import ReadOnly, RisingEdge, Timer, ValueChange
+from cocotb.triggers import ReadOnly, Timer, ValueChange
 
 BENCH = {"top": "timebase", "sources": ["timebase.vhd"], "stop_time": "2sec",
          "sweep": [(("CLK_HZ", "DIVIDER_PHASE"), [(100_000, 0), (100_000, 9_999), (1_000_000, 0),

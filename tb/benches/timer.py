@@ -117,7 +117,7 @@ async def out_clears_and_first_tick_within_100_ms(tb: TB, dut) -> None:
     e_out = await tb.strobe("clear_i", 1)
     assert is_fall(e_out) and await tb.count() == 0
     assert await tb.next_increment(P + 2) - e_out == P
-    dut._log.info("phase %d: first increments %s ms after the OUTs", PHASE, [round(w, 3) for w in waits_ms])
+    cocotb.log.info("phase %d: first increments %s ms after the OUTs", PHASE, [round(w, 3) for w in waits_ms])
 
 
 async def key0_clears_but_not_the_divider(tb: TB) -> None:

@@ -24,6 +24,7 @@ read with ``ast.literal_eval``: pytest never imports a bench. One bench:
 from __future__ import annotations
 
 import ast
+from xml.etree import ElementTree
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -127,8 +128,10 @@ def test_bench(run: Run) -> None:
     from tb.simulators import ghdl
 
     ghdl.build(run.top, run.top, ghdl.rtl(*run.sources), quiet=True)
-    ghdl.run(run.top, run.top, run.module,
+    results = ghdl.run(run.top, run.top, run.module,
              test_filter=rf"\.{run.test}(/.*)?$" if run.test else None,
              parameters=run.generics,
              extra_env={**{k: str(v) for k, v in run.generics.items()}, **run.env},
              stop_time=run.stop_time, quiet=True)
+    ran = [case.get("name") for case in ElementTree.parse(results).iter("testcase")]
+    assert ran, f"{run.module}: no cocotb test ran (filter {run.test!r})"   # a failure raises in ghdl.run

@@ -17,7 +17,6 @@ from pathlib import Path
 
 import pytest
 
-from scomp import ROOT
 from scomp import devices as d
 from scomp.devices import Board, divider_phase
 from scomp.iss import Iss

@@ -20,20 +20,17 @@ import os
 import shutil
 import time
 from collections import Counter
+from pathlib import Path
 
 import pytest
 
 from scomp import isa
 from scomp.iss import Iss
 from scomp.mif import format_mif
-from tb.tools import bench_rtl
+from scomp_cases import BUILD, TOP, build_scomp_tb
 from tb.simulators import ghdl
 from tb.models.programs import (PROLOGUE_WORDS, RESERVED_CODES, RunPolicy, TestDevice, corner_programs, prologue,
                               random_program)
-
-TOP = "scomp_tb"
-BUILD = "scomp_tb"
-
 
 def _env_int(name: str, default: int) -> int:
     raw = os.environ.get(name, "").strip()
@@ -127,27 +124,43 @@ def test_corner_programs_cover_every_opcode_on_the_iss() -> None:
 
 
 # ------------------------------------------------------------------- the RTL
+def run_lockstep(testcase: str, mif: Path, summary_path: Path, env: dict[str, str], stop_time: str) -> dict:
+    """One GHDL run of tb/benches/scomp_lockstep.py's ``testcase`` on ``mif``; its summary.
+
+    A mismatch the bench wrote in ``summary_path`` fails the test with its own message
+    (the first differing instruction, disassembled), not the runner's traceback."""
+    summary_path.unlink(missing_ok=True)
+    try:
+        ghdl.run(BUILD, TOP, "tb.benches.scomp_lockstep", testcase=testcase,
+                 parameters={"MEM_INIT_FILE": str(mif)},
+                 extra_env={**env, "DIFF_SUMMARY": str(summary_path)}, stop_time=stop_time, quiet=True)
+    except BaseException:
+        mismatch = json.loads(summary_path.read_text()).get("mismatch") if summary_path.exists() else None
+        if mismatch:
+            pytest.fail(mismatch, pytrace=False)
+        raise
+    summary = json.loads(summary_path.read_text())
+    assert summary["mismatch"] is None, summary["mismatch"]
+    return summary
+
+
+def _work(kind: str) -> Path:
+    build_scomp_tb()
+    work = ghdl.build_dir(BUILD) / f"{kind}.{os.getpid()}"
+    work.mkdir(parents=True, exist_ok=True)
+    return work
+
+
 @pytest.mark.simulator_required
 @pytest.mark.parametrize("index", range(len(corner_programs())))
 def test_scomp_corners_runner(index: int) -> None:
     """Corner program ``index`` on the RTL and the ISS in lock-step: 0 mismatches."""
-    ghdl.build(BUILD, TOP, ghdl.rtl(*bench_rtl.SCOMP_FILES, "tb/scomp_tb.vhd"), quiet=True)
-    work = ghdl.build_dir(BUILD) / f"corners.{os.getpid()}"
-    work.mkdir(parents=True, exist_ok=True)
+    work = _work("corners")
     mif = work / f"corner_{index}.mif"
     mif.write_text(format_mif(corner_programs()[index]))
-    summary_path = work / f"corner_{index}.json"
-    try:
-        ghdl.run(BUILD, TOP, "tb.benches.scomp_lockstep", testcase="lockstep_corners",
-                 parameters={"MEM_INIT_FILE": str(mif)},
-                 extra_env={"DIFF_CORNER": str(index), "DIFF_SUMMARY": str(summary_path)},
-                 stop_time="5ms", quiet=True)
-    except BaseException:
-        if summary_path.exists() and json.loads(summary_path.read_text()).get("mismatch"):
-            pytest.fail(json.loads(summary_path.read_text())["mismatch"], pytrace=False)
-        raise
-    summary = json.loads(summary_path.read_text())
-    assert summary["mismatch"] is None and summary["instructions"] > 100
+    summary = run_lockstep("lockstep_corners", mif, work / f"corner_{index}.json", {"DIFF_CORNER": str(index)},
+                           "5ms")
+    assert summary["instructions"] > 100
     print(f"\ncorner program {index}: {summary['instructions']} instructions, "
           f"{len(summary['ops'])} opcodes, no mismatch")
 
@@ -157,9 +170,7 @@ def test_scomp_diff_runner() -> None:
     total = _env_int("DIFF_INSTRUCTIONS", 20000)
     first_seed = _env_int("DIFF_SEED", 1)
     per_program = max(1, _env_int("DIFF_PER_PROGRAM", 25000))
-    ghdl.build(BUILD, TOP, ghdl.rtl(*bench_rtl.SCOMP_FILES, "tb/scomp_tb.vhd"), quiet=True)
-    work = ghdl.build_dir(BUILD) / f"diff.{os.getpid()}"
-    work.mkdir(parents=True, exist_ok=True)
+    work = _work("diff")
     done = cycles = resets = halts = programs = early = 0
     ops: Counter[str] = Counter()
     t_start = time.perf_counter()
@@ -168,22 +179,9 @@ def test_scomp_diff_runner() -> None:
         budget = min(per_program, total - done)
         mif = work / f"random_{seed}.mif"
         mif.write_text(format_mif(random_program(seed)))
-        summary_path = work / f"random_{seed}.json"
-        summary_path.unlink(missing_ok=True)
-        try:
-            ghdl.run(BUILD, TOP, "tb.benches.scomp_lockstep", testcase="lockstep_random",
-                     parameters={"MEM_INIT_FILE": str(mif)},
-                     extra_env={"DIFF_SEED": str(seed), "DIFF_BUDGET": str(budget),
-                                "DIFF_SUMMARY": str(summary_path)},
-                     stop_time=f"{budget * 10 * 10 + 100_000}ns", quiet=True)   # a backstop: 10 clocks each
-        except BaseException:
-            if summary_path.exists():
-                mismatch = json.loads(summary_path.read_text()).get("mismatch")
-                if mismatch:
-                    pytest.fail(mismatch, pytrace=False)
-            raise
-        summary = json.loads(summary_path.read_text())
-        assert summary["mismatch"] is None, summary["mismatch"]
+        summary = run_lockstep("lockstep_random", mif, work / f"random_{seed}.json",
+                               {"DIFF_SEED": str(seed), "DIFF_BUDGET": str(budget)},
+                               f"{budget * 10 * 10 + 100_000}ns")   # a backstop: 10 clocks each
         assert summary["instructions"] == budget or summary["ended_early"]
         done += summary["instructions"]
         early += summary["ended_early"]
