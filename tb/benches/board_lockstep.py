@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import json
 import os
-from pathlib import Path
-
 import cocotb
 from cocotb.triggers import First, RisingEdge, Timer
 
+from scomp.fileio import atomic_write
 from tb.models.hd44780 import text_of_bits
 
 
@@ -84,8 +83,5 @@ async def lockstep(dut):
         dut.dbg_clk_i.value = 0
         await Timer(1, unit="ps")
         memory.append(dut.dbg_data_o.value.to_unsigned())
-    out = Path(cfg["result"])
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text(json.dumps({"samples": samples, "memory": memory}))
-    tmp.replace(out)
+    atomic_write(cfg["result"], json.dumps({"samples": samples, "memory": memory}))
     await Timer(1, unit="ns")

@@ -21,6 +21,7 @@ PHASE = int(os.environ["DIVIDER_PHASE"])
 TICKS_ADDR = int(os.environ["TICKS_ADDR"])
 PERIOD_NS = 1e9 / CLK_HZ
 ALIVE = 1 << 17
+LEFT = " " * 7 + "LEFT" + " " * 5         # line 1 of the LCD: seed-fixed shows word 3
 
 
 async def clocks(n: int) -> None:
@@ -50,6 +51,16 @@ async def counters(dut) -> tuple[int, int]:
 
 @cocotb.test()
 async def keys_switches_leds_and_run_control(dut):
+    """The parts in turn, on one simulation (each starts where the last left the board)."""
+    await inputs_to_leds(dut)
+    await key0_resets_the_peripherals(dut)
+    await counters_on_request(dut)
+    after_reset = await key0_restarts_the_program(dut)
+    await stop_and_resume(dut, after_reset)
+
+
+async def inputs_to_leds(dut) -> None:
+    """Keys, DI and switches through the program to the LEDs; the LCD's text."""
     dut.key_i.value = 0b1111
     dut.sw_i.value = 0
     dut.di_i.value = 0
@@ -73,12 +84,14 @@ async def keys_switches_leds_and_run_control(dut):
 
     # the LCD (seed-fixed, 3 = LEFT) after its ~181 ms of power-up and init
     await Timer(200, unit="ms")
-    assert read_view(dut)["lcd"][0] == " " * 7 + "LEFT" + " " * 5
+    assert read_view(dut)["lcd"][0] == LEFT
+
+
+async def key0_resets_the_peripherals(dut) -> None:
+    """KEY0 held: every latch reset; the LCD controller restarts its power-up wait; TIMER cleared."""
     frames0 = dut.lcd_frames_o.value.to_unsigned()
     ticks_before = await peek(dut, TICKS_ADDR)
     assert ticks_before >= 2, ticks_before     # ~0.25 s of 10 Hz falling edges
-
-    # KEY0 held: every latch reset; the LCD controller restarts its power-up wait
     dut.key_i.value = 0b1110
     await clocks(10)
     await ReadOnly()
@@ -95,17 +108,22 @@ async def keys_switches_leds_and_run_control(dut):
     assert await peek(dut, TICKS_ADDR) <= 1, "TIMER not cleared by KEY0"   # 10 ms after the release
     assert dut.lcd_frames_o.value.to_unsigned() == frames0, "the LCD did not restart its power-up wait"
     await Timer(200, unit="ms")
-    assert read_view(dut)["lcd"][0] == " " * 7 + "LEFT" + " " * 5
+    assert read_view(dut)["lcd"][0] == LEFT
     assert dut.lcd_frames_o.value.to_unsigned() > frames0
 
-    # counters on request: every clock since the first FETCH, 3 instructions = 14 clocks a loop
+
+async def counters_on_request(dut) -> None:
+    """Every clock since the first FETCH counted; IN, OUT, IN, OUT, IN, STORE, JUMP a loop."""
     c1, i1 = await counters(dut)
     await clocks(1400)
     c2, i2 = await counters(dut)
     assert 1401 <= c2 - c1 <= 1402, (c1, c2)      # the samples are 1401 clocks and 2 ns apart
     assert abs((i2 - i1) - 1400 * 7 / 24) <= 7     # IN, OUT, IN, OUT, IN, STORE, JUMP: 3+4+3+4+3+4+3
 
-    # KEY0: reset (LEDs off, counters cleared), released: the program runs again from 0
+
+async def key0_restarts_the_program(dut) -> int:
+    """KEY0: reset (LEDs off, counters cleared); released, the program runs again from 0.
+    Returns the cycle count ~100 clocks after the release."""
     dut.key_i.value = 0b1110
     await clocks(10)
     await ReadOnly()
@@ -118,8 +136,11 @@ async def keys_switches_leds_and_run_control(dut):
     c3, _ = await counters(dut)
     assert 95 <= c3 <= 103, c3            # counted from the first FETCH after the reset
     assert read_view(dut)["ledr"] == 0b111 | ALIVE
+    return c3
 
-    # stop at an instruction boundary, then resume
+
+async def stop_and_resume(dut, c3: int) -> None:
+    """The wrapper's run control: the clock stops at an instruction boundary, then resumes."""
     limit = c3 + 500
     dut.stop_cycles_i.value = limit
     dut.stop_en_i.value = 1

@@ -16,6 +16,8 @@ import cocotb
 from cocotb.clock import Clock
 from cocotb.triggers import First, ReadOnly, RisingEdge, Timer, ValueChange
 
+from tb.benches.iobus import IoBus, IoPorts
+
 BENCH = {"top": "timer_bench", "sources": ["timebase.vhd", "timer.vhd", "tb/timer_bench.vhd"],
          "stop_time": "20sec",
          "sweep": [("CLK_HZ", [100_000]), ("DIVIDER_PHASE", [0, 1, 4_999, 5_000, 7_321, 9_999])]}
@@ -29,10 +31,12 @@ class TB:
     def __init__(self, dut) -> None:
         self.dut = dut
         self.edge = -1          # the index of the last rising edge passed
+        # an OUT to TIMER reaches it as clear_i for one clock (rtl/de2_top.vhd: the chip select)
+        self.bus = IoBus(dut, clock=dut.clk_i, ports=IoPorts(data=None, write=None, rdata=None, addr=None,
+                                                             strobe="clear_i"))
 
     async def start(self) -> None:
         d = self.dut
-        d.clear_i.value = 0
         d.rstn_i.value = 0
         Clock(d.clk_i, PERIOD_PS, unit="ps").start(start_high=False)
         await self.to_edge(2)
@@ -53,6 +57,12 @@ class TB:
         v = self.dut.count_o.value.to_unsigned()
         await Timer(1, unit="ps")
         return v
+
+    async def out(self) -> int:
+        """An OUT to TIMER in the clock after the next edge; returns the index of the edge ending it."""
+        await self.bus.write(0)
+        self.edge += 2
+        return self.edge
 
     async def strobe(self, port: str, level: int) -> int:
         """`port` at `level` for the clock ending at the next edge; returns that edge's index."""
@@ -101,7 +111,7 @@ async def out_clears_and_first_tick_within_100_ms(tb: TB, dut) -> None:
     waits_ms = []
     for _ in range(4):
         await tb.to_edge(tb.edge + rng.randrange(1, 2 * P))
-        e_out = await tb.strobe("clear_i", 1)
+        e_out = await tb.out()
         assert await tb.count() == 0
         e1 = await tb.next_increment(P + 2)
         wait_ms = (e1 - e_out) * 1000 / CLK_HZ
@@ -112,9 +122,9 @@ async def out_clears_and_first_tick_within_100_ms(tb: TB, dut) -> None:
         e2 = await tb.next_increment(P + 2)
         assert e2 - e1 == P, "then one every 100 ms"
     # an OUT in the very clock of a 10 Hz edge: the clear wins, the next count is 100 ms later
-    while not is_fall(tb.edge + 1):
+    while not is_fall(tb.edge + 2):
         await tb.to_edge(tb.edge + 1)
-    e_out = await tb.strobe("clear_i", 1)
+    e_out = await tb.out()
     assert is_fall(e_out) and await tb.count() == 0
     assert await tb.next_increment(P + 2) - e_out == P
     cocotb.log.info("phase %d: first increments %s ms after the OUTs", PHASE, [round(w, 3) for w in waits_ms])
