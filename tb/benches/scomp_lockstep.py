@@ -24,6 +24,7 @@ import cocotb
 from cocotb.triggers import Timer
 
 from scomp import isa
+from scomp.fileio import atomic_write
 from scomp.disasm import disassemble
 from scomp.iss import Iss
 from tb.benches.scomp_harness import ScompTB
@@ -33,54 +34,83 @@ from tb.models.programs import RunPolicy, TestDevice, corner_programs, random_pr
 RETURN_CODE = isa.BY_NAME["RETURN"].code
 
 
+class Mismatch(AssertionError):
+    """The RTL and the ISS differ; the message says where (the caller adds which program)."""
+
+
+class Lockstep:
+    """rtl/scomp.vhd (:class:`ScompTB`) and the ISS one instruction at a time; the last 8
+    instructions are kept for a mismatch's message."""
+
+    def __init__(self, tb: ScompTB, iss: Iss) -> None:
+        self.tb, self.iss = tb, iss
+        self.n = 0
+        self.ops: Counter[int] = Counter()
+        self.recent: deque[str] = deque(maxlen=8)
+
+    async def step(self) -> int:
+        """Both sides retire one instruction; raises :class:`Mismatch`; returns its address."""
+        iss = self.iss
+        pc_before = iss.pc
+        got = await self.tb.retire()
+        iss.step()
+        self.n += 1
+        ir = iss.ir
+        want = (int(iss.halted), iss.pc, ir, iss.ac, iss.cycles)
+        have = (got.halt, got.pc, got.ir, got.ac, got.next_cycle)
+        if have != want:
+            diffs = ", ".join(f"{k} rtl=0x{h:X} iss=0x{w:X}" for k, h, w in
+                              zip(("halt", "pc", "ir", "ac", "cycles"), have, want) if h != w)
+            raise Mismatch(f"0x{pc_before:03X}: 0x{ir:04X} {disassemble(ir)}: {diffs}\n  before it:\n    "
+                           + "\n    ".join(self.recent))
+        self.ops[ir >> 10] += 1
+        self.recent.append(f"0x{pc_before:03X}: 0x{ir:04X} {disassemble(ir):16} -> pc 0x{iss.pc:03X} "
+                           f"ac 0x{iss.ac:04X}")
+        return pc_before
+
+    async def reset(self) -> None:
+        await self.tb.reset(clocks=1)
+        self.iss.reset()
+        self.recent.append("-- reset --")
+
+    async def memory_differs(self) -> str | None:
+        """All memory through the dbg port (the CPU held in reset) against the ISS's: None
+        when equal, else the first differing words."""
+        await self.tb.hold_reset()
+        mem = await self.tb.read_memory()
+        bad = [a for a in range(isa.MEM_WORDS) if mem[a] != self.iss.mem[a]]
+        return ", ".join(f"0x{a:03X} (rtl 0x{mem[a]:04X}, iss 0x{self.iss.mem[a]:04X})" for a in bad[:8]) or None
+
+
 def _reproduce(seed: int, budget: int) -> str:
     return (f"reproduce with: DIFF_SEED={seed} DIFF_INSTRUCTIONS={budget} "
             f".venv/bin/python -m pytest tests/hdl/test_scomp_lockstep.py")
+
+
+def _mnemonic(code: int) -> str:
+    return isa.BY_CODE[code].mnemonic if code in isa.BY_CODE else "reserved"
 
 
 @cocotb.test()
 async def lockstep_random(dut) -> None:
     seed = int(os.environ["DIFF_SEED"])
     budget = int(os.environ["DIFF_BUDGET"])
-    summary_path = os.environ["DIFF_SUMMARY"]
-    words = random_program(seed)
-    dev = TestDevice()
-    iss = Iss(words, dev)
+    iss = Iss(random_program(seed), TestDevice())
     policy = RunPolicy(seed)
-    tb = ScompTB(dut)
-    await tb.reset(clocks=2)
-
-    ops: Counter[int] = Counter()
-    recent: deque[str] = deque(maxlen=8)
+    run = Lockstep(ScompTB(dut), iss)
+    await run.tb.reset(clocks=2)
     summary = {"seed": seed, "budget": budget, "instructions": 0, "cycles": 0, "resets": 0,
                "halts": 0, "in": 0, "out": 0, "ended_early": False, "mismatch": None}
     cycles_done = 0
-    n = 0
-    retire = tb.retire
-    step = iss.step
     try:
-        while n < budget:
-            pc_before = iss.pc
-            got = await retire()
-            step()
-            n += 1
-            ir = iss.ir
-            if (got.halt, got.pc, got.ir, got.ac, got.next_cycle) != (
-                    int(iss.halted), iss.pc, ir, iss.ac, iss.cycles):
-                want = (int(iss.halted), iss.pc, ir, iss.ac, iss.cycles)
-                have = (got.halt, got.pc, got.ir, got.ac, got.next_cycle)
-                diffs = ", ".join(f"{k} rtl=0x{h:X} iss=0x{w:X}" for k, h, w in
-                                  zip(("halt", "pc", "ir", "ac", "cycles"), have, want) if h != w)
-                msg = (f"RTL and ISS differ at random instruction {n} (seed {seed}, {policy.life + 1} since "
-                       f"the last reset): 0x{pc_before:03X}: 0x{ir:04X} {disassemble(ir)}: {diffs}\n"
-                       f"  before it:\n    " + "\n    ".join(recent) + "\n  " + _reproduce(seed, budget))
-                summary["mismatch"] = msg
-                raise AssertionError(msg)
-            code = ir >> 10
-            ops[code] += 1
-            recent.append(f"0x{pc_before:03X}: 0x{ir:04X} {disassemble(ir):16} -> pc 0x{iss.pc:03X} "
-                          f"ac 0x{iss.ac:04X}")
-            action = policy.after_step(iss.halted, iss.mem, code == RETURN_CODE and iss.pc == pc_before)
+        while run.n < budget:
+            try:
+                pc_before = await run.step()
+            except Mismatch as e:
+                summary["mismatch"] = (f"RTL and ISS differ at random instruction {run.n} (seed {seed}, "
+                                       f"{policy.life + 1} since the last reset): {e}\n  " + _reproduce(seed, budget))
+                raise AssertionError(summary["mismatch"]) from None
+            action = policy.after_step(iss.halted, iss.mem, iss.ir >> 10 == RETURN_CODE and iss.pc == pc_before)
             if action is not None:
                 summary["halts"] += int(iss.halted)
                 if action == "end":                  # the prologue is gone: next program
@@ -88,33 +118,25 @@ async def lockstep_random(dut) -> None:
                     break
                 summary["resets"] += 1
                 cycles_done += iss.cycles
-                await tb.reset(clocks=1)
-                iss.reset()
-                recent.append("-- reset --")
-        # all memory, through the dbg port, with the CPU held in reset
+                await run.reset()
         cycles_done += iss.cycles
-        await tb.hold_reset()
-        mem = await tb.read_memory()
-        bad = [a for a in range(isa.MEM_WORDS) if mem[a] != iss.mem[a]]
+        bad = await run.memory_differs()
         if bad:
-            msg = (f"memory differs after {n} random instructions (seed {seed}) at "
-                   + ", ".join(f"0x{a:03X} (rtl 0x{mem[a]:04X}, iss 0x{iss.mem[a]:04X})" for a in bad[:8])
-                   + "\n  " + _reproduce(seed, budget))
-            summary["mismatch"] = msg
-            raise AssertionError(msg)
+            summary["mismatch"] = (f"memory differs after {run.n} random instructions (seed {seed}) at {bad}\n  "
+                                   + _reproduce(seed, budget))
+            raise AssertionError(summary["mismatch"])
     finally:
-        summary["instructions"] = n
+        summary["instructions"] = run.n
         summary["cycles"] = cycles_done
-        summary["in"] = ops[isa.BY_NAME["IN"].code]
-        summary["out"] = ops[isa.BY_NAME["OUT"].code]
-        summary["ops"] = {(isa.BY_CODE[c].mnemonic if c in isa.BY_CODE else "reserved"): 0 for c in range(64)}
-        for c, k in ops.items():
-            summary["ops"][isa.BY_CODE[c].mnemonic if c in isa.BY_CODE else "reserved"] += k
-        with open(summary_path, "w") as fh:
-            json.dump(summary, fh)
+        summary["in"] = run.ops[isa.BY_NAME["IN"].code]
+        summary["out"] = run.ops[isa.BY_NAME["OUT"].code]
+        summary["ops"] = {_mnemonic(c): 0 for c in range(64)}
+        for c, k in run.ops.items():
+            summary["ops"][_mnemonic(c)] += k
+        atomic_write(os.environ["DIFF_SUMMARY"], json.dumps(summary))
         await Timer(1, unit="ns")     # never end right after a VHDL clock edge (GHDL would run on)
     cocotb.log.info("seed %d: %d instructions, %d cycles, %d resets (%d halts): no mismatch",
-                  seed, n, cycles_done, summary["resets"], summary["halts"])
+                    seed, run.n, cycles_done, summary["resets"], summary["halts"])
 
 
 @cocotb.test()
@@ -122,47 +144,24 @@ async def lockstep_corners(dut) -> None:
     """Corner program ``$DIFF_CORNER`` (tb.models.programs.corner_programs) to its
     halt on both sides: every instruction compared, then all memory."""
     index = int(os.environ["DIFF_CORNER"])
-    summary_path = os.environ["DIFF_SUMMARY"]
-    words = corner_programs()[index]
-    iss = Iss(words, TestDevice())
-    tb = ScompTB(dut)
+    run = Lockstep(ScompTB(dut), Iss(corner_programs()[index], TestDevice()))
     summary = {"program": index, "instructions": 0, "mismatch": None, "ops": []}
-    ops: Counter[int] = Counter()
-    recent: deque[str] = deque(maxlen=8)
-    n = 0
     try:
-        await tb.reset(clocks=2)
-        while not iss.halted:
-            pc_before = iss.pc
-            got = await tb.retire()
-            iss.step()
-            n += 1
-            ir = iss.ir
-            want = (int(iss.halted), iss.pc, ir, iss.ac, iss.cycles)
-            have = (got.halt, got.pc, got.ir, got.ac, got.next_cycle)
-            if have != want:
-                diffs = ", ".join(f"{k} rtl=0x{h:X} iss=0x{w:X}" for k, h, w in
-                                  zip(("halt", "pc", "ir", "ac", "cycles"), have, want) if h != w)
-                msg = (f"RTL and ISS differ in corner program {index}, instruction {n}: "
-                       f"0x{pc_before:03X}: 0x{ir:04X} {disassemble(ir)}: {diffs}\n  before it:\n    "
-                       + "\n    ".join(recent))
-                summary["mismatch"] = msg
-                raise AssertionError(msg)
-            ops[ir >> 10] += 1
-            recent.append(f"0x{pc_before:03X}: 0x{ir:04X} {disassemble(ir):16} -> pc 0x{iss.pc:03X} ac 0x{iss.ac:04X}")
-            if n > 20000:
+        await run.tb.reset(clocks=2)
+        while not run.iss.halted:
+            try:
+                await run.step()
+            except Mismatch as e:
+                summary["mismatch"] = f"RTL and ISS differ in corner program {index}, instruction {run.n}: {e}"
+                raise AssertionError(summary["mismatch"]) from None
+            if run.n > 20000:
                 raise AssertionError(f"corner program {index} did not halt")
-        await tb.hold_reset()
-        mem = await tb.read_memory()
-        bad = [a for a in range(isa.MEM_WORDS) if mem[a] != iss.mem[a]]
+        bad = await run.memory_differs()
         if bad:
-            msg = (f"memory differs after corner program {index} at "
-                   + ", ".join(f"0x{a:03X} (rtl 0x{mem[a]:04X}, iss 0x{iss.mem[a]:04X})" for a in bad[:8]))
-            summary["mismatch"] = msg
-            raise AssertionError(msg)
+            summary["mismatch"] = f"memory differs after corner program {index} at {bad}"
+            raise AssertionError(summary["mismatch"])
     finally:
-        summary["instructions"] = n
-        summary["ops"] = sorted(ops)
-        with open(summary_path, "w") as fh:
-            json.dump(summary, fh)
+        summary["instructions"] = run.n
+        summary["ops"] = sorted(run.ops)
+        atomic_write(os.environ["DIFF_SUMMARY"], json.dumps(summary))
         await Timer(1, unit="ns")
