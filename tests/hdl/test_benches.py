@@ -19,7 +19,8 @@ names and tuples of values; the runs are its product, then the ``runs`` listed (
 ``sweep`` and no ``runs``: one simulation). Each run's generics also reach the bench's environment under the same names (a bench
 reads ``os.environ["BOARD_PROFILE"]``); a run may carry its own ``"env"``. The table is
 read with ``ast.literal_eval``: pytest never imports a bench. One bench:
-``pytest tests/hdl/test_benches.py -k io_decoder``.
+``pytest tests/hdl/test_benches.py -k io_decoder``; with ``--waves`` each run's FST goes to
+build/waves/<run id>.fst.
 """
 from __future__ import annotations
 
@@ -124,14 +125,19 @@ def test_every_bench_module_is_found() -> None:
 
 @pytest.mark.simulator_required
 @pytest.mark.parametrize("run", RUNS, ids=_id)
-def test_bench(run: Run) -> None:
+def test_bench(run: Run, request) -> None:
+    """One simulation of a bench; ``--waves``: its FST in build/waves/<run id>.fst."""
     from tb.simulators import ghdl
 
+    waves = None
+    if request.config.getoption("waves"):
+        waves = ROOT / "build" / "waves" / f"{_id(run)}.fst"
+        waves.parent.mkdir(parents=True, exist_ok=True)
     ghdl.build(run.top, run.top, ghdl.rtl(*run.sources), quiet=True)
     results = ghdl.run(run.top, run.top, run.module,
              test_filter=rf"\.{run.test}(/.*)?$" if run.test else None,
              parameters=run.generics,
              extra_env={**{k: str(v) for k, v in run.generics.items()}, **run.env},
-             stop_time=run.stop_time, quiet=True)
+             stop_time=run.stop_time, waves=waves, quiet=True)
     ran = [case.get("name") for case in ElementTree.parse(results).iter("testcase")]
     assert ran, f"{run.module}: no cocotb test ran (filter {run.test!r})"   # a failure raises in ghdl.run
