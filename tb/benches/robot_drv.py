@@ -1,5 +1,6 @@
 """Driver of tb/hdl/robot_bench.vhd for the robot benches (tb/benches/sonar.py, robot_io.py,
-robot_lockstep.py), and the Python model stepped the same way (scomp.robot_ctrl).
+robot_lockstep.py), and the Python model stepped the same way (scomp.robot_ctrl); not a
+bench itself.
 
 Time is kept as ``e``, the index of the NEXT rising clock edge: inputs set now apply to edge
 ``e``; the outputs read now are the state after edge ``e - 1``. The clock (cocotb Clock,

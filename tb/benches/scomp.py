@@ -1,8 +1,9 @@
 """cocotb benches of rtl/scomp.vhd on tb/hdl/scomp_tb.vhd (pytest never imports this),
 on the lock-step harness of :mod:`tb.benches.scomp_harness`.
 
-Tests here, each driven by ``tests/hdl/test_scomp.py`` with a JSON case file
-named in ``$SCOMP_CASE`` (the program image, expectations from the spec):
+Tests here, each driven by ``tests/hdl/test_scomp.py`` (``memory_image``: by
+``tests/hdl/test_scomp_mif.py``) through tests/hdl/scomp_cases.py, with a JSON case
+file named in ``$SCOMP_CASE`` (the program image, expectations from the spec):
 
 * ``run_case``: the program in lock-step with :class:`scomp.iss.Iss`; at
   every instruction pc/ir/ac/halt and the clock count (measured in the RTL)

@@ -109,7 +109,7 @@ def check(dut, pins: Pins, want1: str, what: str) -> None:
 async def start(dut) -> tuple[Pins, float]:
     """Reset for two clocks; returns the monitor and the time of the first clock edge out of reset."""
     pins = Pins(dut)
-    IoBus(dut, ports=WRITE_STROBE).idle()
+    IoBus(dut, ports=WRITE_STROBE)                 # wr_i and data_i idle
     dut.live_i.value = 0
     dut.rstn_i.value = 0
     pins.base = dut.writes_o.value.to_unsigned()   # the VHDL model lives on across tests

@@ -25,9 +25,10 @@ build/waves/<run id>.fst.
 from __future__ import annotations
 
 import ast
-from xml.etree import ElementTree
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from xml.etree import ElementTree
 
 import pytest
 
@@ -114,13 +115,19 @@ RUNS = discover()
 
 
 def test_every_bench_module_is_found() -> None:
-    """Each tb/benches/ module is a bench (BENCH), a bench run by its own tests/hdl/ file, or a helper."""
-    own_test = {"scomp", "scomp_lockstep", "board_sim", "board_lockstep"}   # they prepare programs
-    helpers = {"__init__", "iobus", "robot_drv", "lpm_ref", "scomp_harness"}
+    """Each tb/benches/ module is a bench with a BENCH table, or its docstring names the
+    tests/hdl/ file that runs it (benches that need a program prepared), or says it is
+    "not a bench" (a helper)."""
     found = {r.module.rsplit(".", 1)[1] for r in RUNS}
     for path in BENCHES.glob("*.py"):
-        assert path.stem in found | own_test | helpers, f"{path}: no BENCH table (docs/benches.md)"
-    assert {"io_decoder", "board_regs", "hex_disp4", "slcd", "sonar", "robot_io"} <= found
+        if path.stem in found or path.stem == "__init__":
+            continue
+        doc = " ".join((ast.get_docstring(ast.parse(path.read_text())) or "").split())
+        runners = re.findall(r"tests/hdl/test_\w+\.py", doc)
+        assert "not a bench" in doc or runners, f"{path}: no BENCH table (docs/benches.md)"
+        for runner in runners:
+            assert (ROOT / runner).exists(), f"{path}: names {runner}, which does not exist"
+    assert {"io_decoder", "board_regs", "hex_disp4", "slcd", "sonar", "robot_io", "timer"} <= found
 
 
 @pytest.mark.simulator_required
@@ -135,9 +142,9 @@ def test_bench(run: Run, request) -> None:
         waves.parent.mkdir(parents=True, exist_ok=True)
     ghdl.build(run.top, run.top, ghdl.rtl(*run.sources), quiet=True)
     results = ghdl.run(run.top, run.top, run.module,
-             test_filter=rf"\.{run.test}(/.*)?$" if run.test else None,
-             parameters=run.generics,
-             extra_env={**{k: str(v) for k, v in run.generics.items()}, **run.env},
-             stop_time=run.stop_time, waves=waves, quiet=True)
+                       test_filter=rf"\.{run.test}(/.*)?$" if run.test else None,
+                       parameters=run.generics,
+                       extra_env={**{k: str(v) for k, v in run.generics.items()}, **run.env},
+                       stop_time=run.stop_time, waves=waves, quiet=True)
     ran = [case.get("name") for case in ElementTree.parse(results).iter("testcase")]
     assert ran, f"{run.module}: no cocotb test ran (filter {run.test!r})"   # a failure raises in ghdl.run
