@@ -46,18 +46,19 @@ async def start(dut) -> IoBus:
 
 
 @cocotb.test()
-async def all_values_on_every_digit(dut):
+@cocotb.parametrize(k=list(range(16)))
+async def all_values_on_every_digit(dut, k: int):
+    """Word k shows (k + 5 i) mod 16 on digit i (0 = HEX0): over the 16 words every digit
+    shows every value, as the spec's pattern and as the character it decodes to."""
     bus = await start(dut)
     assert shown(dut) == "0000", f"after reset: {shown(dut)!r}"
-    for k in range(16):
-        # digit i (0 = HEX0) shows (k + 5 i) mod 16: over the 16 words every digit sees every value
-        nibbles = [(k + 5 * i) % 16 for i in range(4)]
-        word = sum(n << (4 * i) for i, n in enumerate(nibbles))
-        await write(bus, word)
-        for i, n in enumerate(nibbles):
-            pins = getattr(dut, f"hex{i}_o").value.to_unsigned()
-            assert pins == SPEC_PATTERNS[n] == pattern_of(f"{n:X}"), f"word {word:04X}: HEX{i} pins {pins:07b}, want {pattern_of(f'{n:X}'):07b}"
-        assert shown(dut) == f"{word:04X}"
+    nibbles = [(k + 5 * i) % 16 for i in range(4)]
+    word = sum(n << (4 * i) for i, n in enumerate(nibbles))
+    await write(bus, word)
+    for i, n in enumerate(nibbles):
+        pins = getattr(dut, f"hex{i}_o").value.to_unsigned()
+        assert pins == SPEC_PATTERNS[n] == pattern_of(f"{n:X}"), f"word {word:04X}: HEX{i} pins {pins:07b}, want {pattern_of(f'{n:X}'):07b}"
+    assert shown(dut) == f"{word:04X}"
     await Timer(1, unit="ns")
 
 
