@@ -1,209 +1,186 @@
-"""The ``scomp`` command: asm, run, sim, batch, compare.
+"""The ``scomp`` command: asm, run, sim, batch, compare, bench, gen-vhdl.
 
 Each subcommand's work lives in its own module, imported only when used, so
-``scomp asm`` never imports cocotb or numpy.
+``scomp asm`` never imports cocotb or numpy.  The shared flags and checkers are
+tb/tools/args.py's; docs/cli.md is this parser's help (tests/system/test_cli_help.py).
 """
 from __future__ import annotations
 
 import argparse
-import math
-import re
 import sys
-from typing import Callable, NoReturn
+from typing import Callable
 
-from scomp.errors import UserError
+from tb.tools import args as A
 
+#: kept for the tests and tools that import them from here
+MAX_CYCLES, CLK_HZ, SEED_MAX, JOBS_MAX, KEYS_MAX_S = A.MAX_CYCLES, A.CLK_HZ, A.SEED_MAX, A.JOBS_MAX, A.KEYS_MAX_S
 
-class _Parser(argparse.ArgumentParser):
-    """argparse, but a bad flag ends in ONE line on stderr (exit 2), naming the
-    flag, with a pointer to ``--help`` instead of the whole usage text."""
-
-    def error(self, message: str) -> NoReturn:
-        self.exit(2, f"{self.prog}: {message} (see {self.prog} --help)\n")
+EPILOG = "Run 'scomp COMMAND --help' for a command's options; docs/cli.md has them all."
 
 
-def _shown(text: str) -> str:
-    """A flag's value as an error message shows it: at most 40 characters."""
-    return repr(text) if len(text) <= 40 else repr(text[:37] + "...") + f" ({len(text)} characters)"
-
-
-def _parse_int(text: str) -> int:
-    t = text.strip().replace("_", "")
-    if len(t) > 100:                 # Python would parse 4300 decimal digits (or any number of hex ones)
-        raise argparse.ArgumentTypeError(f"{_shown(text)} is not a number of a sensible size")
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
     try:
-        return int(t, 0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {_shown(text)}") from None
+        return version("scomp-amigobot")
+    except PackageNotFoundError:                    # a checkout that was never pip-installed
+        return "unknown (not installed: pip install -e .)"
 
 
-def _int(text: str) -> int:
-    """An integer flag: decimal, 0x.. hex or 0b.. binary."""
-    return _parse_int(text)
-
-
-def _int_in(lo: int, hi: int, hint: str = "") -> Callable[[str], int]:
-    """An integer flag in lo..hi (decimal, 0x.. hex or 0b.. binary)."""
-    def parse(text: str) -> int:
-        v = _parse_int(text)
-        if not lo <= v <= hi:
-            raise argparse.ArgumentTypeError(f"{_shown(text)} is out of range: give {lo}..{hi}{hint}")
-        return v
-    parse.__name__ = "integer"
-    return parse
-
-
-def _finite_float(text: str) -> float:
-    """A finite number (no nan, inf, or thousands of digits)."""
-    if len(text) > 100:
-        raise argparse.ArgumentTypeError(f"{_shown(text)} is not a number of a sensible size")
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {_shown(text)}") from None
-    if not math.isfinite(v):
-        raise argparse.ArgumentTypeError(f"{_shown(text)}: give a finite number")
-    return v
-
-
-#: The longest key schedule a run accepts (seconds after reset).
-KEYS_MAX_S = 3600.0
-
-
-def _key_schedule(text: str) -> str:
-    """``--keys KEYk@AT[:HOLD],...``: checked here (keys 0..3, finite times,
-    AT 0..3600 s, HOLD > 0 s and at most 3600 s); returned unchanged."""
-    if len(text) > 10_000:
-        raise argparse.ArgumentTypeError(f"{_shown(text)}: too long for a key schedule")
-    items = [t.strip() for t in text.split(",") if t.strip()]
-    if not items:
-        raise argparse.ArgumentTypeError("no key press given (e.g. KEY3@0.5,KEY2@1.0)")
-    for item in items:
-        m = re.fullmatch(r"(?i:KEY)?\s*([0-9]+)\s*@\s*([^:]+?)\s*(?::\s*(.+?))?\s*", item)
-        bad = f"{_shown(item)} is not KEYk@AT[:HOLD] (e.g. KEY3@0.5:0.2)"
-        if not m:
-            raise argparse.ArgumentTypeError(bad)
-        key, at, hold = m.groups()
-        if not (len(key) <= 2 and 0 <= int(key) <= 3):
-            raise argparse.ArgumentTypeError(f"{_shown(item)}: the keys are KEY0..KEY3")
-        for name, val, lo_open in (("AT", at, False), ("HOLD", hold, True)):
-            if val is None:
-                continue
-            try:
-                v = float(val) if len(val) <= 40 else math.nan
-            except ValueError:
-                raise argparse.ArgumentTypeError(bad) from None
-            if not math.isfinite(v) or v > KEYS_MAX_S or v < 0 or (lo_open and v == 0):
-                rng = f"more than 0 and at most {KEYS_MAX_S:g}" if lo_open else f"0..{KEYS_MAX_S:g}"
-                raise argparse.ArgumentTypeError(f"{_shown(item)}: {name} must be {rng} seconds")
-    return text
-
-
-def _name(text: str) -> str:
-    """A name or path flag: not empty, no NUL byte."""
-    if not text or "\x00" in text:
-        raise argparse.ArgumentTypeError(f"{_shown(text)}: give a non-empty name or path")
-    return text
-
-
-#: Bounds that keep a run finite and the numbers meaningful (docs/promises.md).
-MAX_CYCLES = 1_000_000_000           # a bare program's run: bounded in time
-CLK_HZ = (10_000, 50_000_000)        # the 10 kHz tick divides it; the DE2's oscillator is 50 MHz
-SEED_MAX = 2**32 - 1
-JOBS_MAX = 256
-
-
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="scomp", description=__doc__.splitlines()[0])
-    sub = p.add_subparsers(dest="cmd", required=True)
-
-    a = sub.add_parser("asm", help="assemble SCASM-style source into a Quartus .mif")
-    a.add_argument("source", type=_name)
-    a.add_argument("-o", "--output", type=_name, help="the .mif to write (default: beside the source)")
-    a.add_argument("--listing", type=_name, help="listing file (default: <output>.lst)")
-    a.add_argument("--symbols", type=_name, help="symbol table file (default: <output>.sym)")
-    a.add_argument("--working-encoding", action="store_true",
-                   help="emit LOADX..LOADI as opcode<<10|operand instead of SCASM 2011's words 0x0014..0x001A")
-
-    r = sub.add_parser("run", help="run a bare program from reset until it halts (JUMP to itself)")
-    r.add_argument("program", type=_name, help=".asm or .mif")
-    r.add_argument("--engine", choices=("iss", "rtl", "verilator"), default="iss")
-    r.add_argument("--max-cycles", type=_int_in(0, MAX_CYCLES), default=10_000_000)
-    r.add_argument("--clk-hz", type=_int_in(*CLK_HZ), default=100_000)
-    r.add_argument("--switches", type=_int_in(0, 0xFFFF, " (16 bits)"), default=0, help="raw switch word SW15..SW0")
-    r.add_argument("--board", choices=("course", "seed", "seed-fixed"),
-                   help="board profile (default: the program's '; board:' line, else seed)")
-    r.add_argument("--seed", type=_int_in(0, SEED_MAX), default=1,
-                   help="run seed: the phase of the free-running 10 Hz/10 kHz divider (default 1)")
-    r.add_argument("--json", action="store_true", help="print one JSON line")
-    r.add_argument("--trace", type=_name, help="write one line per instruction to this file")
-    r.add_argument("--waves", type=_name, help="(rtl) write a VCD of the run to this file")
-
-    s = sub.add_parser("sim", help="co-simulate firmware driving the AmigoBot around a course")
-    s.add_argument("--course", required=True, type=_name, help="a name in courses/ or a path to a .toml")
-    s.add_argument("--run", dest="run_name", help="only the run with this name")
-    s.add_argument("--firmware", type=_name, help="SCOMP assembly or .mif (default firmware/wallfollow.asm)")
-    s.add_argument("--switches", type=_int_in(0, 0x3FFFF, " (SW17..SW0)"), help="raw switch word, overrides the course's")
-    s.add_argument("--board", choices=("course", "seed", "seed-fixed"),
-                   help="board profile (default: the firmware's '; board:' line, else seed)")
-    s.add_argument("--seed", type=_int_in(0, SEED_MAX), default=1,
-                   help="run seed: sonar noise and the phase of the 10 Hz/10 kHz divider (default 1)")
-    s.add_argument("--clk-hz", type=_int_in(*CLK_HZ))
-    s.add_argument("--engine", choices=("rtl", "iss", "verilator"), default="rtl")
-    s.add_argument("--sonar", help="sonar preset (ideal|realistic), default realistic")
-    s.add_argument("--robot", type=_name, help="robot description TOML (default robot_model/amigobot.toml)")
-    s.add_argument("--keys", type=_key_schedule, help="the operator's key presses, 'KEYk@AT[:HOLD],...' in simulated "
-                   "seconds (default 'KEY3@0.5:0.2,KEY2@1.0:0.2'; KEY0 resets SCOMP)")
-    s.add_argument("--waves", action="store_true", help="also write VCD dumps")
-    s.add_argument("--out", type=_name, help="output folder (default build/sim)")
-    s.add_argument("--json", action="store_true", help="print each result.json line")
-    s.add_argument("--quiet", action="store_true", help="no progress bar")
-
-    b = sub.add_parser("batch", help="many runs in parallel, one ranked summary")
-    b.add_argument("spec", nargs="?", type=_name, help="a batch TOML file")
-    b.add_argument("--firmware", nargs="*", type=_name, default=[])
-    b.add_argument("--course", nargs="*", type=_name, default=[])
-    b.add_argument("--seed", nargs="*", type=_int_in(0, SEED_MAX), default=[])
-    b.add_argument("--switches", nargs="*", type=_int_in(0, 0x3FFFF, " (SW17..SW0)"), default=[])
-    b.add_argument("--engine", choices=("rtl", "iss"), default="rtl")
-    b.add_argument("--board", choices=("course", "seed", "seed-fixed"),
-                   help="board profile of every job (default: each firmware's declared profile, else seed)")
-    b.add_argument("--jobs", type=_int_in(0, JOBS_MAX), default=0, help="worker processes (0 = one per core)")
-    b.add_argument("--dask", help="a Dask scheduler address, or 'local' for a local cluster")
-    b.add_argument("--out", type=_name, help="output folder (default build/batch)")
-
-    c = sub.add_parser("compare", help="both firmwares x every course x sonar presets, one table")
-    c.add_argument("--out", type=_name, default="build/compare")
-    c.add_argument("--engine", choices=("rtl", "iss"), default="iss")
-    c.add_argument("--board", choices=("course", "seed", "seed-fixed"),
-                   help="board profile of every run (default: each firmware's declared profile, else seed)")
+def _sub(sub, name: str, help_text: str, description: str | None = None) -> argparse.ArgumentParser:
+    p = sub.add_parser(name, help=help_text, description=description or help_text[0].upper() + help_text[1:] + ".")
+    A.add_verbosity(p, top=False)
     return p
 
 
-def _dispatch(args: argparse.Namespace) -> int:
-    if args.cmd == "asm":
-        from scomp.asm import cli_asm
-        return cli_asm(args)
-    if args.cmd == "run":
-        from tb.tools.run import cli_run
-        return cli_run(args)
-    if args.cmd == "sim":
-        from tb.tools.sim import cli_sim
-        return cli_sim(args)
-    if args.cmd == "batch":
-        from tb.tools.batch import cli_batch
-        return cli_batch(args)
-    if args.cmd == "compare":
-        from tb.tools.compare import cli_compare
-        return cli_compare(args)
-    return 1
+def _asm(sub) -> None:
+    a = _sub(sub, "asm", "assemble SCASM-style source into a Quartus .mif")
+    a.add_argument("source", type=A.name, help="the .asm source; - reads it from stdin")
+    a.add_argument("-o", "--output", type=A.name, metavar="FILE",
+                   help="the .mif to write, - for stdout (default: beside the source; stdout for a source on stdin)")
+    a.add_argument("--listing", type=A.name, metavar="FILE",
+                   help="the listing file, - for stdout (default: <output>.lst; none when the .mif goes to stdout)")
+    a.add_argument("--symbols", type=A.name, metavar="FILE",
+                   help="the symbol table, - for stdout (default: <output>.sym; none when the .mif goes to stdout)")
+    a.add_argument("--working-encoding", action="store_true",
+                   help="emit LOADX..LOADI as opcode<<10|operand instead of SCASM 2011's words 0x0014..0x001A")
+
+
+def _run(sub) -> None:
+    r = _sub(sub, "run", "run a bare program from reset until it halts (JUMP to itself)")
+    r.add_argument("program", type=A.name, help="a .asm source or a .mif image")
+    A.add_engine(r, "iss")
+    r.add_argument("--max-cycles", type=A.int_in(0, A.MAX_CYCLES), default=10_000_000, metavar="N",
+                   help="stop after this many clocks")
+    A.add_clk_hz(r)
+    r.add_argument("--switches", type=A.int_in(0, 0xFFFF, " (16 bits)"), default=0, metavar="WORD",
+                   help="raw switch word SW15..SW0")
+    A.add_board(r, "the program's")
+    A.add_seed(r, "run seed: the phase of the free-running 10 Hz/10 kHz divider")
+    r.add_argument("--json", action="store_true", help="print one JSON line")
+    r.add_argument("--trace", type=A.name, metavar="FILE",
+                   help="(iss) one line per instruction to this file (default: none)")
+    r.add_argument("--waves", type=A.name, metavar="FILE", help="(rtl) a wave dump of the run (default: none)")
+
+
+def _sim(sub) -> None:
+    s = _sub(sub, "sim", "co-simulate firmware driving the AmigoBot around a course")
+    s.add_argument("--course", required=True, type=A.name, help="a name in courses/ or a path to a .toml (required)")
+    s.add_argument("--run", dest="run_name", metavar="NAME", help="only the run with this name (default: every run)")
+    A.add_firmware(s)
+    s.add_argument("--switches", type=A.int_in(0, 0x3FFFF, " (SW17..SW0)"), metavar="WORD",
+                   help="raw switch word (default: each run's, from the course)")
+    A.add_board(s)
+    A.add_seed(s, "run seed: sonar noise and the phase of the 10 Hz/10 kHz divider")
+    A.add_clk_hz(s)
+    A.add_engine(s, "rtl")
+    s.add_argument("--sonar", metavar="PRESET", help="sonar preset of the robot file, e.g. ideal or realistic "
+                   "(default: the robot file's, realistic)")
+    s.add_argument("--robot", type=A.name, metavar="FILE",
+                   help="robot description TOML (default: robot_model/amigobot.toml)")
+    s.add_argument("--keys", type=A.key_schedule, metavar="SCHEDULE",
+                   help="the operator's key presses, 'KEYk@AT[:HOLD],...' in simulated seconds "
+                   "(default: 'KEY3@0.5:0.2,KEY2@1.0:0.2'; KEY0 resets SCOMP)")
+    s.add_argument("--waves", nargs="?", const="fst", choices=A.WAVE_FORMATS, metavar="{fst,vcd}",
+                   help="also dump the waves, in this format (fst when given bare; default: no waves)")
+    A.add_out(s, "build/sim")
+    s.add_argument("--json", action="store_true", help="print each run's result.json line (the table goes to stderr)")
+
+
+def _batch(sub) -> None:
+    b = _sub(sub, "batch", "many runs in parallel, one ranked summary")
+    b.add_argument("spec", nargs="?", type=A.name, metavar="BATCH.toml",
+                   help="a batch file (docs/cli.md; default: none, the flags alone)")
+    A.add_firmware(b, many=True)
+    b.add_argument("--course", nargs="*", type=A.name, default=[], metavar="COURSE",
+                   help="course names or files (default: the batch file's, else demo)")
+    A.add_seed(b, "run seeds", many=True)
+    b.add_argument("--switches", nargs="*", type=A.int_in(0, 0x3FFFF, " (SW17..SW0)"), default=[],
+                   metavar="WORD", help="raw switch words (default: the batch file's, else each run's own)")
+    b.add_argument("--engine", choices=A.MANY_RUN_ENGINES,
+                   help="iss or rtl (default: the batch file's engine, else rtl)")
+    A.add_board(b, "each firmware's")
+    A.add_clk_hz(b)
+    b.add_argument("--jobs", type=A.int_in(0, A.JOBS_MAX), default=0, metavar="N",
+                   help="worker processes (0 = the batch file's jobs, else one per core)")
+    b.add_argument("--dask", metavar="ADDRESS",
+                   help="run on a Dask scheduler at ADDRESS, or 'local' for a local cluster "
+                   "(pip install '.[cluster]'; default: a local pool)")
+    A.add_out(b, "build/batch")
+
+
+def _compare(sub) -> None:
+    import os
+    c = _sub(sub, "compare", "both firmwares x every course x sonar presets, one table")
+    A.add_out(c, "build/compare")
+    A.add_engine(c, "iss", A.MANY_RUN_ENGINES)
+    A.add_board(c, "each firmware's")
+    A.add_seed(c, "run seed of every run")
+    A.add_clk_hz(c)
+    c.add_argument("--jobs", type=A.name, default=os.environ.get("COMPARE_JOBS", "0") or "0", metavar="N",
+                   help="worker processes, 0 = one per core (default: $COMPARE_JOBS, else 0)")
+    c.add_argument("--variants", type=str, default=os.environ.get("COMPARE_VARIANTS", ""), metavar="N|A-B",
+                   help="also generated courses of seeds 1..N or A..B (default: $COMPARE_VARIANTS, else none)")
+
+
+def _bench(sub) -> None:
+    from tb.tools.bench import add_arguments
+    add_arguments(_sub(sub, "bench", "every performance figure, measured side by side (make bench)"))
+
+
+def _gen_vhdl(sub) -> None:
+    g = _sub(sub, "gen-vhdl", "write rtl/scomp_pkg.vhd (the opcode constants) from scomp/isa.py")
+    g.add_argument("--out", type=A.name, default="rtl/scomp_pkg.vhd", metavar="PATH",
+                   help="the package file (relative paths: to the repository)")
+    g.add_argument("--check", action="store_true", help="only check that the file is current (exit 1 if not)")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = A.Parser(prog="scomp", description="The SCOMP / DE2 / AmigoBot co-simulation: assemble, run, "
+                 "co-simulate, compare, measure.", epilog=EPILOG)
+    p.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
+    A.add_verbosity(p, top=True)
+    sub = p.add_subparsers(dest="cmd", required=True, metavar="COMMAND", parser_class=A.Parser)
+    for add in (_asm, _run, _sim, _batch, _compare, _bench, _gen_vhdl):
+        add(sub)
+    return p
+
+
+def _gen_vhdl_cmd(args) -> int:
+    from pathlib import Path
+
+    from scomp import ROOT, gen_vhdl
+    from tb.tools.progress import get_logger
+    out = Path(args.out)
+    out = out if out.is_absolute() else ROOT / out
+    log = get_logger("gen-vhdl")
+    if args.check:
+        current = out.exists() and out.read_text() == gen_vhdl.render()
+        if not current:
+            log.warning(f"{args.out}: stale; run `scomp gen-vhdl`")
+        return 0 if current else 1
+    log.info(f"{args.out}: {'written' if gen_vhdl.write(out) else 'already current'}")
+    return 0
+
+
+def _commands() -> dict[str, Callable[[argparse.Namespace], int]]:
+    def lazy(module: str, func: str) -> Callable[[argparse.Namespace], int]:
+        def call(args: argparse.Namespace) -> int:
+            import importlib
+            return getattr(importlib.import_module(module), func)(args)
+        return call
+    return {"asm": lazy("tb.tools.asm_cmd", "cli_asm"), "run": lazy("tb.tools.run", "cli_run"),
+            "sim": lazy("tb.tools.sim", "cli_sim"), "batch": lazy("tb.tools.batch", "cli_batch"),
+            "compare": lazy("tb.tools.compare", "cli_compare"), "bench": lazy("tb.tools.bench", "run"),
+            "gen-vhdl": _gen_vhdl_cmd}
 
 
 def main(argv: list[str] | None = None) -> int:
     """The command; every way it ends maps to one exit status (scomp.signals, docs/promises.md)."""
     from scomp.signals import guarded
+    from tb.tools.progress import QUIET, configure_logging
     args = _parser().parse_args(argv)
-    return guarded(f"scomp {args.cmd}", lambda: _dispatch(args))
+    configure_logging(QUIET if args.quiet else min(args.verbose or 0, 1))
+    return guarded(f"scomp {args.cmd}", lambda: _commands()[args.cmd](args))
 
 
 if __name__ == "__main__":

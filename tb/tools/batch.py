@@ -37,146 +37,23 @@ from __future__ import annotations
 import csv
 import glob
 import io
-import json
 import math
 import os
-import signal
-import subprocess
-import sys
-import threading
-import time
-from concurrent.futures import ThreadPoolExecutor, as_completed
-from dataclasses import dataclass
 from pathlib import Path
 
 from scomp import ROOT
 from scomp.errors import UserError
+from tb.tools.args import BOARDS, JOBS_MAX, MANY_RUN_ENGINES as ENGINES, SEED_MAX
+from tb.tools.batch_jobs import KILL_GRACE_S, Job, execute, run_job, stop_all  # noqa: F401 (the batch's API)
+from tb.tools.progress import get_logger
+from tb.tools.table import cell, table
+
+log = get_logger("batch")
 
 DEFAULT_TIMEOUT_S = 900.0
 TIMEOUT_MAX_S = 7 * 24 * 3600.0
-KILL_GRACE_S = 1.5           # SIGTERM, then SIGKILL this much later
-JOBS_MAX = 256
-SEED_MAX = 2**32 - 1
-ENGINES = ("rtl", "iss")
 _BATCH_KEYS = {"firmware", "courses", "seeds", "switches", "engine", "timeout_s", "jobs", "board"}
-BOARDS = ("course", "seed", "seed-fixed")
 SUMMARY_FILES = ("summary.csv", "summary.md", "index.html")
-
-# every job's child process, so an interruption can stop them all
-_children: set[subprocess.Popen] = set()
-_children_lock = threading.Lock()
-_stopping = threading.Event()
-
-
-@dataclass(frozen=True)
-class Job:
-    index: int
-    firmware: str
-    course: str
-    seed: int
-    switches: int | None
-    engine: str
-    out_dir: str
-    timeout_s: float
-    board: str | None = None        # None: each firmware's declared profile, else seed
-
-    @property
-    def label(self) -> str:
-        sw = f" sw=0x{self.switches:04X}" if self.switches is not None else ""
-        return f"{Path(self.firmware).name} / {self.course} / seed {self.seed}{sw}"
-
-
-def _stop_group(proc: subprocess.Popen, grace_s: float = KILL_GRACE_S) -> None:
-    """End a job's whole process group (``scomp sim`` and its simulator):
-    SIGTERM, so it cleans up and writes an aborted result, then SIGKILL."""
-    if proc.poll() is not None:
-        return
-    for sig, wait_s in ((signal.SIGTERM, grace_s), (signal.SIGKILL, 5.0)):
-        try:
-            os.killpg(proc.pid, sig)
-        except (ProcessLookupError, PermissionError):
-            pass
-        try:
-            proc.wait(timeout=wait_s)
-            break
-        except subprocess.TimeoutExpired:
-            continue
-    try:                                  # grandchildren that outlived the leader
-        os.killpg(proc.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
-
-
-def stop_all(grace_s: float = KILL_GRACE_S) -> None:
-    """Stop every running job (an interrupted batch)."""
-    _stopping.set()
-    with _children_lock:
-        procs = list(_children)
-    threads = [threading.Thread(target=_stop_group, args=(p, grace_s), daemon=True) for p in procs]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join(grace_s + 6.0)
-
-
-def run_job(job: Job) -> list[dict]:
-    """Run one job in a child ``scomp sim`` process (its own process group);
-    never raises (errors become rows)."""
-    cmd = [
-        sys.executable, "-m", "tb.cli", "sim",
-        "--course", job.course, "--firmware", job.firmware,
-        "--seed", str(job.seed), "--engine", job.engine,
-        "--out", job.out_dir, "--json", "--quiet",
-    ]
-    if job.switches is not None:
-        cmd += ["--switches", str(job.switches)]
-    if job.board is not None:
-        cmd += ["--board", job.board]
-    base = {"firmware": job.firmware, "course": job.course, "seed": job.seed,
-            "switches": "" if job.switches is None else f"0x{job.switches:04X}"}
-    t0 = time.monotonic()
-    if _stopping.is_set():
-        return [dict(base, run="*", outcome="aborted", error="the batch was interrupted", wall_s=0.0)]
-    try:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                cwd=ROOT, stdin=subprocess.DEVNULL, start_new_session=True)
-    except OSError as e:
-        return [dict(base, run="*", outcome="error", error=f"cannot start: {e}", wall_s=0.0)]
-    with _children_lock:
-        _children.add(proc)
-    hung = False
-    try:
-        try:
-            stdout, stderr = proc.communicate(timeout=job.timeout_s)
-        except subprocess.TimeoutExpired:
-            hung = True
-            _stop_group(proc)
-            stdout, stderr = proc.communicate()
-    finally:
-        with _children_lock:
-            _children.discard(proc)
-    if hung:
-        return [dict(base, run="*", outcome="error",
-                     error=f"hung: killed after {job.timeout_s:g} s", wall_s=time.monotonic() - t0)]
-    if _stopping.is_set() and proc.returncode != 0:
-        return [dict(base, run="*", outcome="aborted", error="the batch was interrupted",
-                     wall_s=time.monotonic() - t0)]
-    results = []
-    for line in stdout.splitlines():
-        line = line.strip()
-        if line.startswith("{"):
-            try:
-                results.append(json.loads(line))
-            except json.JSONDecodeError:
-                pass
-    rows = [dict(base, run=r.get("run", "?"), outcome=r.get("outcome", "?"),
-                 completeness_pct=r.get("completeness_pct"), accuracy_pct=r.get("accuracy_pct"),
-                 time_s=r.get("time_s"), wall_s=r.get("wall_s")) for r in results]
-    if proc.returncode != 0 or not rows:
-        msg = (stderr.strip().splitlines() or [f"exit code {proc.returncode}"])[-1]
-        rows.append(dict(base, run="*", outcome="error", error=msg[:300], wall_s=time.monotonic() - t0))
-    return rows
-
 
 def _where(path: Path | None, key: str, flag: str) -> str:
     return f"{path}: key {key!r}" if path is not None else flag
@@ -275,12 +152,13 @@ def plan(args) -> tuple[list[Job], int]:
                                                      or ["demo"])]
     seeds = list(args.seed) or list(spec.get("seeds", [])) or [1]
     switches: list[int | None] = list(args.switches) or list(spec.get("switches", [])) or [None]
-    engine = spec.get("engine", args.engine) if args.engine == "rtl" else args.engine
+    engine = args.engine or spec.get("engine") or "rtl"
     if engine not in ENGINES:
         raise UserError(f"--engine {engine!r}: give one of {', '.join(ENGINES)}")
     timeout_s = float(spec.get("timeout_s", DEFAULT_TIMEOUT_S))
     board = getattr(args, "board", None) or spec.get("board")
     jobs_n = args.jobs or int(spec.get("jobs", 0)) or (os.cpu_count() or 1)
+    clk_hz = getattr(args, "clk_hz", None) or 100_000
     out = Path(args.out or ROOT / "build" / "batch").absolute()
     jobs = []
     for fw in firmware:
@@ -289,80 +167,8 @@ def plan(args) -> tuple[list[Job], int]:
                 for sw in switches:
                     i = len(jobs)
                     jobs.append(Job(i, fw, course, seed, sw, engine, str(out / f"job{i:03d}"), timeout_s,
-                                    board))
+                                    board, clk_hz))
     return jobs, max(1, min(jobs_n, len(jobs) or 1))
-
-
-def _progress(done: int, total: int, failed: int, t0: float) -> None:
-    if not sys.stderr.isatty():
-        return
-    width = 30
-    filled = int(width * done / max(total, 1))
-    sys.stderr.write(f"\r[{'#' * filled}{'.' * (width - filled)}] {done}/{total} jobs"
-                     f"  {failed} failed  {time.monotonic() - t0:6.0f} s")
-    sys.stderr.flush()
-    if done == total:
-        sys.stderr.write("\n")
-
-
-def _is_failed(rows: list[dict]) -> bool:
-    return any(r["outcome"] in ("error", "aborted") for r in rows)
-
-
-def execute(jobs: list[Job], n_workers: int, dask: str | None = None) -> list[dict]:
-    """Run every job; on SIGINT/SIGTERM every running job is stopped, the rows
-    so far (the rest ``aborted``) are kept in ``execute.partial`` and the
-    interruption goes on."""
-    rows: list[dict] = []
-    t0 = time.monotonic()
-    failed = 0
-    _stopping.clear()
-    execute.partial = rows                                  # type: ignore[attr-defined]
-    if dask:
-        try:
-            from dask.distributed import Client, LocalCluster, as_completed as dask_completed
-        except ImportError:
-            raise UserError("--dask needs Dask distributed: .venv/bin/pip install 'dask[distributed]'") from None
-        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None) if dask == "local" else None
-        try:
-            with Client(cluster if cluster is not None else dask) as client:
-                futures = client.map(run_job, jobs, pure=False)
-                for i, fut in enumerate(dask_completed(futures), 1):
-                    got = fut.result()
-                    failed += _is_failed(got)
-                    rows.extend(got)
-                    _progress(i, len(jobs), failed, t0)
-        finally:
-            if cluster is not None:
-                cluster.close()
-        return rows
-    pool = ThreadPoolExecutor(max_workers=n_workers)
-    futs = {pool.submit(run_job, j): j for j in jobs}
-    taken: set = set()
-    try:
-        for i, fut in enumerate(as_completed(futs), 1):
-            got = fut.result()
-            taken.add(fut)
-            failed += _is_failed(got)
-            rows.extend(got)
-            _progress(i, len(jobs), failed, t0)
-    except BaseException:
-        _stopping.set()
-        pool.shutdown(wait=False, cancel_futures=True)
-        stop_all()
-        for fut, j in futs.items():
-            if fut in taken:
-                continue
-            got = None
-            if fut.done() and not fut.cancelled() and fut.exception() is None:
-                got = fut.result()
-            rows.extend(got or [{"firmware": j.firmware, "course": j.course, "seed": j.seed,
-                                 "switches": "" if j.switches is None else f"0x{j.switches:04X}",
-                                 "run": "*", "outcome": "aborted", "error": "the batch was interrupted"}])
-        raise
-    pool.shutdown(wait=True)
-    return rows
 
 
 def rank(rows: list[dict]) -> list[dict]:
@@ -373,11 +179,11 @@ def rank(rows: list[dict]) -> list[dict]:
     by_fw: dict[str, list[dict]] = {}
     for r in rows:
         by_fw.setdefault(r["firmware"], []).append(r)
-    table = []
+    ranking = []
     for fw, rs in by_fw.items():
         scored = [r for r in rs if r["outcome"] not in ("error", "aborted")]
         n = len(rs)
-        table.append({
+        ranking.append({
             "firmware": fw,
             "runs": n,
             "ran": len(scored),
@@ -387,11 +193,11 @@ def rank(rows: list[dict]) -> list[dict]:
             "accuracy_pct": round(sum(r.get("accuracy_pct") or 0 for r in scored) / n, 1) if n else 0.0,
             "time_s": round(sum(r.get("time_s") or 0 for r in scored if r["outcome"] == "finished"), 1),
         })
-    table.sort(key=lambda t: (t["ran"] == 0, -t["finished"], -t["completeness_pct"], -t["accuracy_pct"],
+    ranking.sort(key=lambda t: (t["ran"] == 0, -t["finished"], -t["completeness_pct"], -t["accuracy_pct"],
                               t["errors"], t["time_s"], t["firmware"]))
-    for i, t in enumerate(table, 1):
+    for i, t in enumerate(ranking, 1):
         t["rank"] = i
-    return table
+    return ranking
 
 
 _ROW_COLS = ["firmware", "course", "run", "seed", "switches", "outcome",
@@ -399,21 +205,10 @@ _ROW_COLS = ["firmware", "course", "run", "seed", "switches", "outcome",
 _RANK_COLS = ["rank", "firmware", "runs", "finished", "errors", "completeness_pct", "accuracy_pct", "time_s"]
 
 
-def _fmt(v) -> str:
-    if v is None:
-        return ""
-    if isinstance(v, float):
-        return f"{v:.1f}"
-    return str(v)
-
-
 def markdown(rows: list[dict], ranking: list[dict]) -> str:
-    def table(cols, items):
-        out = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-        out += ["| " + " | ".join(_fmt(it.get(c)).replace("|", "/") for c in cols) + " |" for it in items]
-        return "\n".join(out)
-    return ("## Firmware ranking\n\n" + table(_RANK_COLS, ranking)
-            + "\n\n## Runs\n\n" + table(_ROW_COLS, rows) + "\n")
+    def md(cols, items):
+        return table(cols, [[it.get(c) for c in cols] for it in items], markdown=True)
+    return "## Firmware ranking\n\n" + md(_RANK_COLS, ranking) + "\n## Runs\n\n" + md(_ROW_COLS, rows)
 
 
 def write_outputs(out: Path, rows: list[dict], ranking: list[dict]) -> None:
@@ -423,7 +218,7 @@ def write_outputs(out: Path, rows: list[dict], ranking: list[dict]) -> None:
     w = csv.DictWriter(buf, fieldnames=_ROW_COLS, extrasaction="ignore")
     w.writeheader()
     for r in rows:
-        w.writerow({c: _fmt(r.get(c)) for c in _ROW_COLS})
+        w.writerow({c: cell(r.get(c)) for c in _ROW_COLS})
     atomic_write(out / "summary.csv", buf.getvalue())
     atomic_write(out / "summary.md", markdown(rows, ranking))
 
@@ -432,33 +227,32 @@ def _sort_rows(rows: list[dict]) -> None:
     rows.sort(key=lambda r: (r["firmware"], r["course"], str(r["run"]), r["seed"], r["switches"]))
 
 
+def _write_partial(out: Path) -> None:
+    """An interrupted batch still writes its summaries (the rest ``aborted``)."""
+    partial = list(getattr(execute, "partial", []))
+    if partial:
+        _sort_rows(partial)
+        try:
+            write_outputs(out, partial, rank(partial))
+        except (OSError, UserError):
+            pass
+
+
 def cli_batch(args) -> int:
     from scomp.fileio import FolderLock
+    from tb.tools.folders import remove_previous
     jobs, n_workers = plan(args)
     if not jobs:
         raise UserError("nothing to run")
     out = Path(args.out or ROOT / "build" / "batch").absolute()
     with FolderLock(out, "--out folder"):
-        for name in SUMMARY_FILES:                # the previous batch's summaries go first
-            try:
-                (out / name).unlink()
-            except FileNotFoundError:
-                pass
-            except OSError as e:
-                from scomp.fileio import os_error
-                raise os_error(out / name, e, "cannot remove the previous batch's summary") from None
-        print(f"scomp batch: {len(jobs)} jobs on {n_workers} workers"
-              + (f" (Dask {args.dask})" if args.dask else ""), file=sys.stderr)
+        remove_previous(out, SUMMARY_FILES, "batch")
+        log.info(f"scomp batch: {len(jobs)} jobs on {n_workers} workers"
+                 + (f" (Dask {args.dask})" if args.dask else ""))
         try:
             rows = execute(jobs, n_workers, args.dask)
         except BaseException:
-            partial = list(getattr(execute, "partial", []))
-            if partial:
-                _sort_rows(partial)
-                try:
-                    write_outputs(out, partial, rank(partial))
-                except (OSError, UserError):
-                    pass
+            _write_partial(out)
             raise
         _sort_rows(rows)
         ranking = rank(rows)
@@ -468,11 +262,9 @@ def cli_batch(args) -> int:
                             [(d, job.course) for job in jobs for d in find_runs(Path(job.out_dir))])
         print(markdown(rows, ranking))
         failed = [r for r in rows if r["outcome"] in ("error", "aborted")]
-        print(f"wrote {out / 'summary.csv'}, {out / 'summary.md'} and {index} (every run's replay)",
-              file=sys.stderr)
+        log.info(f"wrote {out / 'summary.csv'}, {out / 'summary.md'} and {index} (every run's replay)")
         if failed:
             n_jobs = len({(r["firmware"], r["course"], r["seed"], r["switches"]) for r in failed})
-            print(f"scomp batch: {n_jobs} of {len(jobs)} jobs failed (outcome error in the summary)",
-                  file=sys.stderr)
+            log.warning(f"scomp batch: {n_jobs} of {len(jobs)} jobs failed (outcome error in the summary)")
             return 1
     return 0

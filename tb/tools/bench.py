@@ -21,7 +21,7 @@
   against ``ghdl_board_bare_cycles_per_s`` on the same board and firmware, their ratio,
   ``verilator_cosim_cycles_per_s`` and ``demo_rtf_12m5``.
 
-Writes ``build/bench.json`` (atomically) and prints a table.
+``scomp bench`` (``make bench``) writes ``build/bench.json`` (atomically) and prints a table.
 """
 from __future__ import annotations
 
@@ -36,8 +36,10 @@ from pathlib import Path
 
 from scomp import ROOT
 from tb.simulators import ghdl
+from tb.tools.progress import get_logger
 
 BENCH_TOP = "bench_board"
+log = get_logger("bench")
 
 
 def _firmware_mif(firmware: Path, out: Path) -> Path:
@@ -117,9 +119,8 @@ def record_stimulus(firmware: Path, course: str, run: str, clk_hz: int, out: Pat
     session.inputs = recording_inputs
     result = run_session_iss(session, words, profile=profile)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    tmp.replace(out)
+    from scomp.fileio import atomic_write
+    atomic_write(out, "\n".join(lines) + "\n")
     from tb.cosim.run_rtl import profile_number
     return {"steps": result["steps"], "step_ns": session.step_ns, "sim_s": result["steps"] * session.step_s,
             "cycles": result["cycles"], "profile": profile_number(profile),
@@ -160,31 +161,32 @@ def cosim_demo(firmware: Path, clk_hz: int, engine: str, out: Path, run: str | N
     }
 
 
-def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m tb.tools.bench", description=__doc__.splitlines()[0])
-    p.add_argument("--out", default=str(ROOT / "build" / "bench.json"))
-    p.add_argument("--clk-hz", type=int, default=100_000)
-    p.add_argument("--firmware", default=str(ROOT / "firmware" / "wallfollow.asm"))
-    p.add_argument("--bare-s", type=float, default=30.0, help="simulated seconds of the stand-in bare-GHDL run")
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """``scomp bench``'s flags (and ``python -m tb.tools.bench``'s)."""
+    from tb.tools import args as A
+    A.add_out(p, str(ROOT / "build" / "bench.json"), "the figures' JSON file")
+    A.add_clk_hz(p)
+    p.add_argument("--firmware", type=A.name, default=str(ROOT / "firmware" / "wallfollow.asm"), metavar="FILE",
+                   help="SCOMP assembly")
+    p.add_argument("--bare-s", type=A.finite_float(0.001, 3600.0), default=30.0, metavar="SECONDS",
+                   help="simulated seconds of the stand-in bare-GHDL run")
     p.add_argument("--skip-iss-sim", action="store_true", help="do not also time the demo on the ISS engine")
-    p.add_argument("--repeats", type=int, default=2, help="passes over the demo runs (the best of each counts)")
+    p.add_argument("--repeats", type=A.int_in(1, 100), default=2, metavar="N",
+                   help="passes over the demo runs (the best of each counts)")
     p.add_argument("--skip-verilator", action="store_true", help="leave out the Verilator engine's figures")
-    p.add_argument("--skip-12m5", action="store_true", help="leave out demo_rtf_12m5 (the first 5 s of the Right Wall at 12.5 MHz on both engines)")
-    args = p.parse_args(argv)
+    p.add_argument("--skip-12m5", action="store_true", help="leave out demo_rtf_12m5 (the first 5 s of the "
+                   "Right Wall at 12.5 MHz on both engines)")
 
+
+def _demo_passes(args, firmware: Path, mif: Path, work: Path, progress) -> dict:
+    """The RTL co-simulation and the bare replay of every demo run, ``--repeats``
+    times side by side; the best of each counts (the machine is shared and its
+    speed drifts by tens of percent over minutes; the end-to-end figure comes
+    from the first pass)."""
     from robot_model.course import load_course
-    from tb.tools.bench_iss import measure
-
-    firmware = Path(args.firmware).resolve()
-    work = ROOT / "build" / "bench"
-    mif = _firmware_mif(firmware, work / "firmware.mif")
-    print(f"bench: GHDL back end {ghdl.backend()}, CLK_HZ {args.clk_hz}", file=sys.stderr)
-
-    # The machine is shared and its speed drifts by tens of percent over minutes, so each
-    # demo run is timed --repeats times, co-simulation and bare replay side by side,
-    # and the best of each counts (the end-to-end figure comes from the first pass).
-    print("bench: co-simulation of the demo on the RTL ...", file=sys.stderr)
+    log.info("bench: co-simulation of the demo on the RTL ...")
     rtl = cosim_demo(firmware, args.clk_hz, "rtl", work / "sim_rtl")
+    progress.advance()
     runs = [r.name for r in load_course("demo").runs]
     best_cosim = {r["run"]: r["wall_s"] for r in rtl["runs"]}
     cycles_of = {r["run"]: r["cycles"] for r in rtl["runs"]}
@@ -195,31 +197,27 @@ def main(argv: list[str] | None = None) -> int:
         records[run] = (stim, record_stimulus(firmware, "demo", run, args.clk_hz, stim))
     for rep in range(args.repeats):
         for run in runs:
-            print(f"bench: pass {rep + 1}/{args.repeats}: {run}: bare GHDL replay, co-simulation ...", file=sys.stderr)
+            log.info(f"bench: pass {rep + 1}/{args.repeats}: {run}: bare GHDL replay, co-simulation ...")
             stim, rec = records[run]
             r = bare_replay(mif, stim, rec, args.clk_hz)
             best_bare[run] = min(best_bare.get(run, float("inf")), r["wall_s"])
             if rep > 0 or run not in best_cosim:
                 c = cosim_demo(firmware, args.clk_hz, "rtl", work / "sim_rtl", run=run)["runs"][0]
                 best_cosim[run] = min(best_cosim.get(run, float("inf")), c["wall_s"])
+            progress.advance()
     replay_cycles = sum(records[run][1]["cycles"] for run in runs)
-    replay_wall = sum(best_bare[run] for run in runs)
-    cosim_cycles = sum(cycles_of[run] for run in runs)
     cosim_wall = sum(best_cosim[run] for run in runs)
-    rtl["cycles_per_s"] = cosim_cycles / cosim_wall
-    rtl["rtf"] = cosim_cycles / args.clk_hz / cosim_wall
+    rtl["cycles_per_s"] = sum(cycles_of[run] for run in runs) / cosim_wall
+    rtl["rtf"] = sum(cycles_of[run] for run in runs) / args.clk_hz / cosim_wall
     rtl["wall_s"] = cosim_wall
-    print("bench: bare GHDL board with the VHDL robot stand-in ...", file=sys.stderr)
-    bare = bare_board(mif, args.clk_hz, args.bare_s)
-    iss_sim = None
-    if not args.skip_iss_sim:
-        print("bench: co-simulation of the demo on the ISS ...", file=sys.stderr)
-        iss_sim = cosim_demo(firmware, args.clk_hz, "iss", work / "sim_iss")
-    print("bench: ISS alone ...", file=sys.stderr)
-    iss = measure(2.0)
+    return {"rtl": rtl, "runs": runs, "best_cosim": best_cosim, "best_bare": best_bare,
+            "replay_cycles": replay_cycles, "replay_wall": sum(best_bare[run] for run in runs)}
 
-    bare_replay_cps = replay_cycles / replay_wall
-    result = {
+
+def _figures(args, firmware: Path, demo: dict, bare: dict, iss_sim: dict | None, iss: dict) -> dict:
+    rtl, runs = demo["rtl"], demo["runs"]
+    bare_replay_cps = demo["replay_cycles"] / demo["replay_wall"]
+    return {
         "clk_hz": args.clk_hz,
         "rtl_cycles_per_s": round(rtl["cycles_per_s"]),
         "bare_cycles_per_s": round(bare_replay_cps),
@@ -230,11 +228,11 @@ def main(argv: list[str] | None = None) -> int:
         "demo_sim_s": round(rtl["sim_s"], 2),
         "demo_wall_s": round(rtl["wall_s"], 2),
         "demo_runs": rtl["runs"],
-        "demo_best_wall_s": {run: round(best_cosim[run], 3) for run in runs},
-        "bare_replay_best_wall_s": {run: round(best_bare[run], 3) for run in runs},
+        "demo_best_wall_s": {run: round(demo["best_cosim"][run], 3) for run in runs},
+        "bare_replay_best_wall_s": {run: round(demo["best_bare"][run], 3) for run in runs},
         "repeats": args.repeats,
-        "bare_replay_sim_s": round(replay_cycles / args.clk_hz, 2),
-        "bare_replay_wall_s": round(replay_wall, 2),
+        "bare_replay_sim_s": round(demo["replay_cycles"] / args.clk_hz, 2),
+        "bare_replay_wall_s": round(demo["replay_wall"], 2),
         "bare_standin_cycles_per_s": round(bare["bare_cycles_per_s"]),
         "bare_standin_sim_s": bare["bare_sim_s"],
         "bare_standin_wall_s": round(bare["bare_wall_s"], 2),
@@ -244,21 +242,55 @@ def main(argv: list[str] | None = None) -> int:
                     "load_avg_1min": round(os.getloadavg()[0], 2)},
         "firmware": str(firmware.relative_to(ROOT) if ROOT in firmware.parents else firmware),
     }
-    if not args.skip_verilator:
-        # the Verilator engine, side by side with GHDL on the same board and firmware
-        from tb.tools.bench_verilator import figures
-        result.update(figures(firmware, args.clk_hz, skip_12m5=args.skip_12m5))
+
+
+def run(args: argparse.Namespace) -> int:
+    """``scomp bench``: measure, write ``--out`` (atomically), print the table."""
+    from scomp.fileio import atomic_write
+    from tb.tools.bench_iss import measure
+    from tb.tools.progress import Progress
+
+    firmware = Path(args.firmware).resolve()
+    work = ROOT / "build" / "bench"
+    mif = _firmware_mif(firmware, work / "firmware.mif")
+    log.info(f"bench: GHDL back end {ghdl.backend()}, CLK_HZ {args.clk_hz}")
+    steps = 1 + 2 * args.repeats + 2 + (not args.skip_iss_sim) + (not args.skip_verilator)
+    with Progress("bench", steps, "steps") as progress:
+        demo = _demo_passes(args, firmware, mif, work, progress)
+        log.info("bench: bare GHDL board with the VHDL robot stand-in ...")
+        bare = bare_board(mif, args.clk_hz, args.bare_s)
+        progress.advance()
+        iss_sim = None
+        if not args.skip_iss_sim:
+            log.info("bench: co-simulation of the demo on the ISS ...")
+            iss_sim = cosim_demo(firmware, args.clk_hz, "iss", work / "sim_iss")
+            progress.advance()
+        log.info("bench: ISS alone ...")
+        iss = measure(2.0)
+        progress.advance()
+        result = _figures(args, firmware, demo, bare, iss_sim, iss)
+        if not args.skip_verilator:
+            # the Verilator engine, side by side with GHDL on the same board and firmware
+            from tb.tools.bench_verilator import figures
+            result.update(figures(firmware, args.clk_hz, skip_12m5=args.skip_12m5))
+            progress.advance()
     out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, indent=2) + "\n")
-    tmp.replace(out)
+    atomic_write(out, json.dumps(result, indent=2) + "\n")
     w = max(len(k) for k in result)
     for k, v in result.items():
         if k not in ("demo_runs", "machine", "verilator_demo_runs", "demo_12m5_run"):
             print(f"{k:<{w}}  {v}")
-    print(f"wrote {out}", file=sys.stderr)
+    log.info(f"wrote {out}")
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m tb.tools.bench``: the same as ``scomp bench``."""
+    from tb.tools.args import Parser
+    p = Parser(prog="python -m tb.tools.bench", description=__doc__.splitlines()[0])
+    add_arguments(p)
+    return run(p.parse_args(argv))
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from scomp.asm import assemble
+from scomp.fileio import atomic_write
 from scomp.mif import format_mif
 from tb.simulators import ghdl
 
@@ -110,9 +111,7 @@ def program_mif() -> Path:
     path = ghdl.BUILD / "scomp_bench.mif"
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.exists() or path.read_text() != text:
-        tmp = path.with_suffix(f".{os.getpid()}.tmp")
-        tmp.write_text(text)
-        os.replace(tmp, path)
+        atomic_write(path, text)
     return path
 
 
@@ -177,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{r.backend:8} {r.cycles:>10} {r.cpu_seconds:>7.3f} {r.startup_cpu_seconds:>7.3f} "
               f"{r.cycles_per_second:>15,} {r.wall_cycles_per_second:>16,}")
     if args.json:
-        args.json.write_text(json.dumps([asdict(r) for r in results], indent=2) + "\n")
+        atomic_write(args.json, json.dumps([asdict(r) for r in results], indent=2) + "\n")
     return 0
 
 

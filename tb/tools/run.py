@@ -45,12 +45,11 @@ def load_program(path: str | Path, working_encoding: bool = False) -> list[int]:
         from scomp.mif import read_mif
         return read_mif(p)
     if suffix in (".asm", ".s", ".scasm"):
-        import sys
-
         from scomp.asm import assemble_file
+        from tb.tools.progress import get_logger
         prog = assemble_file(p, working_encoding)
         for w in prog.warnings:
-            print(w, file=sys.stderr)
+            get_logger("run").warning(w)
         return prog.words
     raise UserError(f"{path}: not a program (give a .asm source or a .mif image)")
 

@@ -17,6 +17,7 @@ from typing import Sequence
 
 from scomp import ROOT
 from scomp.errors import UserError
+from tb.tools.table import mmss, table
 
 DEFAULT_FIRMWARE = "firmware/wallfollow.asm"
 DEFAULT_CLK_HZ = 100_000
@@ -68,13 +69,6 @@ def firmware_board(mif_path: Path) -> str | None:
 DEFAULT_BOARD = "seed"
 
 
-def _mmss(t: float | None) -> str:
-    if t is None:
-        return "-"
-    s = int(round(t))
-    return f"{s // 60}:{s % 60:02d}"
-
-
 def format_table(results: Sequence[dict], title: str | None = None) -> str:
     """A results table in the shape of the seed's Table 1: one row per run
     (completeness, accuracy, time m:ss), the outcome beside it, and the total
@@ -85,29 +79,23 @@ def format_table(results: Sequence[dict], title: str | None = None) -> str:
         return "(no runs)\n"
     courses = {r.get("course") for r in results}
     many = len(courses) > 1
-    labels = [f"{r.get('course')} / {r.get('run')}" if many else str(r.get("run")) for r in results]
-    w = max([len("Total Time")] + [len(s) for s in labels]) + 2
     if title is None:
         first = results[0]
         title = (f"Results of wall following: {', '.join(sorted(map(str, courses)))}  "
                  f"({first.get('firmware')}, engine {first.get('engine', '?')}, seed {first.get('seed')}"
                  f", {first.get('clk_hz')} Hz)")
-    head = (f"{'':<{w}}{'Completeness (%)':>18}{'Accuracy (%)':>14}{'Time (min:sec)':>16}"
-            f"   Outcome")
-    lines = [title, head, "-" * (len(head) + 12)]
-    total = 0.0
-    for lab, r in zip(labels, results):
-        t = r.get("time_s")
-        total += t or 0.0
+    rows = []
+    for r in results:
         out = r.get("outcome", "?")
-        extra = ""
         if out != "finished":
             done = sum(1 for s in r.get("sections", []) if s.get("completed"))
-            extra = f" ({done}/{len(r.get('sections', []))} sections, at {r.get('sim_time_s', 0):.1f} s)"
-        lines.append(f"{lab:<{w}}{r.get('completeness_pct', 0):>17.0f}%{r.get('accuracy_pct', 0):>13.0f}%"
-                     f"{_mmss(t):>16}   {out}{extra}")
-    lines.append(f"{'Total Time':<{w}}{'':>18}{'':>14}{_mmss(total):>16}")
-    return "\n".join(lines) + "\n"
+            out += f" ({done}/{len(r.get('sections', []))} sections, at {r.get('sim_time_s', 0):.1f} s)"
+        rows.append([f"{r.get('course')} / {r.get('run')}" if many else str(r.get("run")),
+                     f"{r.get('completeness_pct', 0):.0f}%", f"{r.get('accuracy_pct', 0):.0f}%",
+                     mmss(r.get("time_s")), out])
+    rows.append(["Total Time", "", "", mmss(sum(r.get("time_s") or 0.0 for r in results)), ""])
+    return table(["", "Completeness (%)", "Accuracy (%)", "Time (min:sec)", "Outcome"], rows, "lrrrl",
+                 title=title)
 
 
 #: The 2011 report's Table 1 (its final demonstration): (completeness %, accuracy %, time s),
@@ -125,25 +113,54 @@ def format_seed_comparison(results: Sequence[dict]) -> str:
     rows = [r for r in results if r.get("course") == "demo" and r.get("run") in SEED_TABLE1]
     if not rows:
         return ""
-    w = max(len("Total Time"), *(len(r["run"]) for r in rows)) + 2
-    sub = "  Exp.  Act.  Ours"
-    lines = ["Beside the 2011 report's Table 1 (Exp. and Act. are the seed's; Ours is this run):",
-             f"{'':<{w}}  {'Completeness (%)':<20}{'Accuracy (%)':<20}{'Time (min:sec)'}",
-             f"{'':<{w}}{sub:<20}{sub:<20}{sub}"]
-    tot = [0.0, 0.0, 0.0]
+    cells, tot = [], [0.0, 0.0, 0.0]
     for r in rows:
         seed = SEED_TABLE1[r["run"]]
         ours = (r.get("completeness_pct") or 0, r.get("accuracy_pct") or 0, r.get("time_s") or 0.0)
-        cells = []
-        for k in range(2):
-            cells.append("".join(f"{v:>5.0f}%" for v in (seed["exp"][k], seed["act"][k], ours[k])) + "  ")
         times = (seed["exp"][2], seed["act"][2], ours[2])
         for i, t in enumerate(times):
             tot[i] += t
-        cells.append("".join(f"{_mmss(t):>6}" for t in times))
-        lines.append(f"{r['run']:<{w}}" + "".join(cells))
-    lines.append(f"{'Total Time':<{w}}{'':<40}" + "".join(f"{_mmss(t):>6}" for t in tot))
-    return "\n".join(lines) + "\n"
+        cells.append([r["run"], *(f"{v:.0f}%" for k in range(2) for v in (seed["exp"][k], seed["act"][k], ours[k])),
+                      *map(mmss, times)])
+    cells.append(["Total Time", *[""] * 6, *map(mmss, tot)])
+    sub = ["Exp.", "Act.", "Ours"]
+    return table([["", "Completeness (%)", "", "", "Accuracy (%)", "", "", "Time (min:sec)", "", ""],
+                  ["", *sub * 3]], cells, "l" + "r" * 9,
+                 title="Beside the 2011 report's Table 1 (Exp. and Act. are the seed's; Ours is this run):")
+
+
+def _run_one(engine: str, session, words: list[int], mif_path: Path, board: str) -> dict:
+    """One run on ``engine``, its robot time on a progress bar (tb/tools/progress.py)."""
+    from tb.tools.progress import Progress
+    with Progress(f"sim {session.run.name}", session.time_limit_s, "s robot time", decimals=1,
+                  poll=lambda: session.t_s):
+        if engine == "iss":
+            from tb.cosim.iss_engine import run_session_iss
+            return run_session_iss(session, words, profile=board)
+        if engine == "verilator":
+            from tb.cosim.verilator_engine import run_session_verilator
+            return run_session_verilator(session, mif_path, profile=board)
+        from tb.cosim.rtl_engine import run_session_rtl
+        result = run_session_rtl(session, mif_path, profile=board)
+    if session.waves:
+        from tb.cosim.waves import finalize_waves
+        finalize_waves(session.out_dir, since=session.t_wall0)
+    return result
+
+
+def _aborted(session, out_dir: Path, course, run, fw: Path, args, engine: str) -> None:
+    """An interrupted run leaves result.json with ``"outcome": "aborted"``
+    (docs/promises.md), even when it was interrupted before it began."""
+    from scomp.fileio import atomic_write, json_text
+    try:
+        if session is not None:
+            session.abort(engine)
+        else:
+            atomic_write(out_dir / "result.json", json_text(
+                {"course": course.name, "run": run.name, "firmware": _label(fw), "outcome": "aborted",
+                 "seed": args.seed, "engine": engine, "sim_time_s": 0.0}, indent=1) + "\n")
+    except Exception:
+        pass
 
 
 def cli_sim(args) -> int:
@@ -171,6 +188,9 @@ def cli_sim(args) -> int:
 
     from scomp.fileio import FolderLock, ensure_folder, json_text
     from scomp.signals import Terminated
+    from tb.tools.progress import get_logger
+    log = get_logger("sim")
+    waves = getattr(args, "waves", None) or False
     ensure_folder(out_root, "--out folder")
     with ExitStack() as locks:
         for run in runs:
@@ -185,44 +205,21 @@ def cli_sim(args) -> int:
             try:
                 session = CosimSession(course, run, firmware=_label(fw), robot_file=robot.path,
                                        sonar_preset=args.sonar, seed=args.seed, clk_hz=clk_hz,
-                                       out_dir=out_dir, waves=args.waves,
-                                       progress=False if args.quiet else None, switches=args.switches,
-                                       key_schedule=keys, board=board)
-                if engine == "iss":
-                    from tb.cosim.iss_engine import run_session_iss
-                    result = run_session_iss(session, words, profile=board)
-                elif engine == "verilator":
-                    from tb.cosim.verilator_engine import run_session_verilator
-                    result = run_session_verilator(session, mif_path, profile=board)
-                else:
-                    from tb.cosim.rtl_engine import run_session_rtl
-                    result = run_session_rtl(session, mif_path, profile=board)
-                    if args.waves:
-                        from tb.cosim.waves import finalize_waves
-                        finalize_waves(out_dir, since=session.t_wall0)
+                                       out_dir=out_dir, waves=waves, progress=False,
+                                       switches=args.switches, key_schedule=keys, board=board)
+                result = _run_one(engine, session, words, mif_path, board)
             except (KeyboardInterrupt, Terminated):
-                try:
-                    if session is not None:
-                        session.abort(engine)                 # result.json: "outcome": "aborted"
-                    else:                                     # interrupted before the run began
-                        from scomp.fileio import atomic_write
-                        atomic_write(out_dir / "result.json", json_text(
-                            {"course": course.name, "run": run.name, "firmware": _label(fw),
-                             "outcome": "aborted", "seed": args.seed, "engine": engine,
-                             "sim_time_s": 0.0}, indent=1) + "\n")
-                except Exception:
-                    pass
+                _aborted(session, out_dir, course, run, fw, args, engine)
                 raise
             results.append(result)
             if args.json:
                 print(json_text(result), flush=True)
-    table = format_table(results)
+    text = format_table(results)
     seed = format_seed_comparison(results)
     if seed:
-        table += "\n" + seed
-    print(table, end="", file=sys.stderr if args.json else sys.stdout)
-    if not args.json:
-        where = out_root / course.safe_name
-        print(f"outputs: {os.path.relpath(where) if not where.is_absolute() else where}/<run>/"
-              f" (result.json, trajectory.csv, path.png, board.log, replay.html{', waves.gtkw' if args.waves else ''})")
+        text += "\n" + seed
+    print(text, end="", file=sys.stderr if args.json else sys.stdout)
+    where = out_root / course.safe_name
+    log.info(f"outputs: {os.path.relpath(where) if not where.is_absolute() else where}/<run>/"
+             f" (result.json, trajectory.csv, path.png, board.log, replay.html{', waves.gtkw' if waves else ''})")
     return 0

@@ -149,7 +149,8 @@ def test_board_profile_reaches_every_job(tmp_path, monkeypatch):
     def fake_popen(cmd, *a, **kw):
         seen.append(cmd)
         raise Done
-    monkeypatch.setattr(batch.subprocess, "Popen", fake_popen)
+    from tb.tools import batch_jobs
+    monkeypatch.setattr(batch_jobs.subprocess, "Popen", fake_popen)
     with pytest.raises(Done):
         batch.run_job(jobs[0])
     assert seen[0][seen[0].index("--board") + 1] == "course"

@@ -1,0 +1,70 @@
+"""``scomp asm``: :func:`scomp.asm.cli_asm` for files, and ``-`` for stdin/stdout.
+
+``scomp asm -`` reads the source from stdin and writes the .mif to stdout;
+``-o -`` sends the .mif of a source file to stdout.  With the .mif on stdout
+there is no listing or symbol table unless ``--listing FILE`` / ``--symbols
+FILE`` asks for one (never a file named ``-``, ``-.lst`` or ``-.sym``: issue
+#13); with stdin and ``-o FILE`` they default to beside FILE as for a file
+source.  At most one of the three outputs may be ``-``.  The assembler's
+warnings and the summary line go to stderr (the ``scomp`` logger).
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from scomp.errors import UserError
+
+STDIO = "-"
+
+
+def cli_asm(args) -> int:
+    from scomp.asm import cli_asm as asm_files
+    if STDIO not in (args.source, args.output, args.listing, args.symbols):
+        return asm_files(args)
+    return _asm_stdio(args)
+
+
+def _outputs(args) -> dict[str, str | None]:
+    """Where the .mif, listing and symbols go (``-`` = stdout, None = nowhere)."""
+    mif_out = args.output or (STDIO if args.source == STDIO else str(Path(args.source).with_suffix(".mif")))
+    beside = mif_out != STDIO
+    outs = {"-o": mif_out,
+            "--listing": args.listing or (str(Path(mif_out).with_suffix(".lst")) if beside else None),
+            "--symbols": args.symbols or (str(Path(mif_out).with_suffix(".sym")) if beside else None)}
+    on_stdout = [flag for flag, where in outs.items() if where == STDIO]
+    if len(on_stdout) > 1:
+        raise UserError(f"{' and '.join(on_stdout)}: only one output can go to stdout (-)")
+    return outs
+
+
+def _asm_stdio(args) -> int:
+    from scomp import mif
+    from scomp.asm import assemble, format_listing, format_symbols, read_source
+    from scomp.fileio import check_outputs
+    from tb.tools.progress import get_logger
+
+    log = get_logger("asm")
+    outs = _outputs(args)
+    files = {flag: Path(where) for flag, where in outs.items() if where not in (None, STDIO)}
+    for flag, p in files.items():
+        if p.name in ("", ".", "..") or p.is_dir():
+            raise UserError(f"{flag} {p}: is a folder: give a file name")
+    check_outputs(files, {} if args.source == STDIO else {"source": Path(args.source)})
+    if args.source == STDIO:
+        text, filename = sys.stdin.read(), "<stdin>"
+    else:
+        text, filename = read_source(args.source), args.source
+    prog = assemble(text, filename, bool(args.working_encoding))
+    for w in prog.warnings:
+        log.warning(w)
+    texts = {"-o": prog.mif_text(), "--listing": format_listing(prog), "--symbols": format_symbols(prog)}
+    if files:
+        mif.write_files_atomically({p: texts[flag] for flag, p in files.items()})
+    for flag, where in outs.items():
+        if where == STDIO:
+            sys.stdout.write(texts[flag])
+    sys.stdout.flush()
+    shown = ", ".join(f"{flag} {where}" for flag, where in outs.items() if where is not None)
+    log.info(f"scomp asm: {filename}: {len(prog.used)} words -> {shown}")
+    return 0
