@@ -106,16 +106,10 @@ def _sources_digest(sources: list[Path]) -> str:
 
 
 def build_board() -> Path:
-    """Build board_sim unless the stamp says these very sources were built; return the folder."""
+    """Build board_sim unless the stamp says these very sources were built (checked
+    inside the build lock: two processes at once build it once); return the folder."""
     sources = board_sources()
-    digest = _sources_digest(sources)
-    folder = ghdl.build_dir(BOARD_BUILD)
-    stamp = folder / ".run_rtl.stamp"
-    if stamp.exists() and stamp.read_text() == digest and any(folder.glob("*.cf")):
-        return folder
-    folder = ghdl.build(BOARD_BUILD, BOARD_TOP, sources, quiet=True)
-    stamp.write_text(digest)
-    return folder
+    return ghdl.build(BOARD_BUILD, BOARD_TOP, sources, quiet=True, stamp=_sources_digest(sources))
 
 
 def _validate(words: list[int], max_cycles: int, clk_hz: int, switches: int, phase: int) -> list[int]:

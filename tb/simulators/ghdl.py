@@ -92,17 +92,26 @@ def build_dir(name: str) -> Path:
     return BUILD / backend() / name
 
 
-def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = False) -> Path:
+def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = False,
+          stamp: str | None = None) -> Path:
     """Analyse and elaborate ``toplevel`` into build/ghdl/<backend>/<name>; return that folder.
 
     With ``quiet`` GHDL's output goes to ``build.log`` in that folder; a failed
     build raises :class:`UserError` naming the log and quoting its end.
+    ``stamp`` (e.g. a digest of the sources): the build is skipped when the
+    folder's ``.stamp`` holds it, checked and written INSIDE the build lock, so
+    processes building one design at once compile it once.
     """
     from cocotb_tools.runner import get_runner
 
     _select_backend()
     folder = build_dir(name)
     with _locked(folder):
+        stamp_file = folder / ".stamp"
+        if stamp is not None and stamp_file.exists() and stamp_file.read_text() == stamp \
+                and any(folder.glob("*.cf")):
+            return folder
+        stamp_file.unlink(missing_ok=True)
         runner = get_runner("ghdl")
         log = folder / "build.log"
         try:
@@ -116,6 +125,8 @@ def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = Fa
         except RuntimeError as e:
             tail = log.read_text(errors="replace").strip().splitlines()[-15:] if quiet and log.exists() else []
             raise UserError(f"GHDL could not build {toplevel} ({e}); see {log}:\n" + "\n".join(tail)) from None
+        if stamp is not None:
+            stamp_file.write_text(stamp)
     return folder
 
 

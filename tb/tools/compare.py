@@ -30,22 +30,22 @@ left behind.
 from __future__ import annotations
 
 import csv
-import io
-import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
 from scomp import ROOT
 from scomp.errors import UserError
+from tb.tools.compare_report import (COLUMNS, PRESETS, csv_text, markdown, plot_grid,  # noqa: F401 (its API)
+                                     rows_of, run_line, summary, write_outputs)
+from tb.tools.compare_variants import variant_course, variant_seeds, write_variants  # noqa: F401
+from tb.tools.progress import Progress, get_logger
 
+log = get_logger("compare")
 FIRMWARES = ("firmware/wallfollow.asm", "firmware/wallfollow_v2.asm")
-PRESETS = ("ideal", "realistic")
-COLUMNS = ("firmware", "course", "run", "sonar", "completeness_pct", "accuracy_pct", "time_s",
-           "time", "outcome", "sections_done", "sections", "max_error_cm", "seed", "engine")
 PATH_EVERY = 5               # keep every 5th trajectory row (100 ms) for the picture
 
 
@@ -181,29 +181,38 @@ def _read_path(traj: Path) -> list[tuple[float, float]]:
 
 
 def execute(cases: Sequence[Case], engine: str, out: Path, jobs: int = 0, seed: int = 1,
-            clk_hz: int = 100_000, board: str | None = None) -> list[dict]:
-    """Run every case (in worker processes when ``jobs`` > 1; 0 = one per core)."""
+            clk_hz: int = 100_000, board: str | None = None, *, show=None) -> list[dict]:
+    """Run every case (in worker processes when ``jobs`` > 1; 0 = one per core),
+    runs done / total on a progress bar; ``show(result)`` is called as each run
+    ends.  Two workers that find the board's build stale build it once: the
+    stamp is checked inside the build lock (tb/cosim/run_rtl.py), so no run is
+    retried."""
     jobs = jobs or os.cpu_count() or 1
     if engine == "rtl":
         from tb.cosim.rtl_engine import build_board
         build_board()                        # once, before the workers share it
     args = [(c, engine, str(out), seed, clk_hz, board) for c in cases]
-    if jobs <= 1 or len(cases) <= 1:
-        return [run_case(*a) for a in args]
-    ex = ProcessPoolExecutor(max_workers=min(jobs, len(cases)), initializer=_worker_init)
-    try:
-        futures = [ex.submit(run_case, *a) for a in args]
-        results = [f.result() for f in futures]
-    except BaseException:                    # SIGINT/SIGTERM: end the workers now, not after their runs
-        stop_workers(ex)
-        raise
-    ex.shutdown(wait=True)
-    # a run that failed beside others (e.g. GHDL rebuilding the board for two
-    # workers at once after an RTL source changed) is tried once more, alone
-    for i, r in enumerate(results):
-        if r.get("outcome") == "error":
-            results[i] = run_case(*args[i])
-    return results
+    results: list[dict | None] = [None] * len(args)
+    with Progress("compare", len(args), "runs") as bar:
+        def done(i: int, r: dict) -> None:
+            results[i] = r
+            bar.advance()
+            if show is not None:
+                bar.write(show(r))
+        if jobs <= 1 or len(cases) <= 1:
+            for i, a in enumerate(args):
+                done(i, run_case(*a))
+            return results                   # type: ignore[return-value]
+        ex = ProcessPoolExecutor(max_workers=min(jobs, len(cases)), initializer=_worker_init)
+        try:
+            futures = {ex.submit(run_case, *a): i for i, a in enumerate(args)}
+            for f in as_completed(futures):
+                done(futures[f], f.result())
+        except BaseException:                # SIGINT/SIGTERM: end the workers now, not after their runs
+            stop_workers(ex)
+            raise
+        ex.shutdown(wait=True)
+    return results                           # type: ignore[return-value]
 
 
 def stop_workers(ex: ProcessPoolExecutor, grace_s: float = 2.0) -> None:
@@ -225,236 +234,6 @@ def stop_workers(ex: ProcessPoolExecutor, grace_s: float = 2.0) -> None:
             p.join(1.0)
 
 
-# ------------------------------------------------------------------ table
-def _mmss(t: float | None) -> str:
-    if t is None:
-        return "-"
-    s = int(round(t))
-    return f"{s // 60}:{s % 60:02d}"
-
-
-def rows_of(results: Sequence[dict]) -> list[dict]:
-    rows = []
-    for r in results:
-        secs = r.get("sections", [])
-        errs = [s["max_error_cm"] for s in secs if s.get("max_error_cm") is not None]
-        rows.append({
-            "firmware": Path(r["firmware"]).name, "course": r.get("course"), "run": r["run"],
-            "sonar": r["sonar"], "completeness_pct": r.get("completeness_pct", 0.0),
-            "accuracy_pct": r.get("accuracy_pct", 0.0), "time_s": r.get("time_s"),
-            "time": _mmss(r.get("time_s")) if r.get("outcome") != "error" else "-",
-            "outcome": r.get("outcome") if r.get("outcome") != "error" else f"error: {r.get('error')}",
-            "sections_done": sum(1 for s in secs if s.get("completed")), "sections": len(secs),
-            "max_error_cm": max(errs) if errs else None, "seed": r.get("seed"),
-            "engine": r.get("engine")})
-    return rows
-
-
-def summary(rows: Sequence[dict]) -> list[dict]:
-    """Per firmware and preset: runs finished, no collision, mean completeness
-    and accuracy, runs at 100 % / 100 %, total time of the finished runs."""
-    keys = sorted({(r["firmware"], r["sonar"]) for r in rows})
-    out = []
-    for fw, preset in keys:
-        rs = [r for r in rows if r["firmware"] == fw and r["sonar"] == preset]
-        n = len(rs)
-        out.append({
-            "firmware": fw, "sonar": preset, "runs": n,
-            "finished": sum(r["outcome"] == "finished" for r in rs),
-            "collisions": sum(r["outcome"] == "collision" for r in rs),
-            "perfect": sum(r["completeness_pct"] == 100 and r["accuracy_pct"] == 100 for r in rs),
-            "completeness_pct": sum(r["completeness_pct"] for r in rs) / n,
-            "accuracy_pct": sum(r["accuracy_pct"] for r in rs) / n,
-            "time_finished": _mmss(sum(r["time_s"] or 0 for r in rs if r["outcome"] == "finished"))})
-    return out
-
-
-def markdown(rows: Sequence[dict], title: str = "") -> str:
-    buf = io.StringIO()
-    if title:
-        buf.write(f"{title}\n\n")
-    buf.write("| course | run | sonar | firmware | completeness | accuracy | time | outcome |\n")
-    buf.write("|---|---|---|---|---:|---:|---:|---|\n")
-    for r in sorted(rows, key=lambda r: (r["course"], r["run"], r["sonar"], r["firmware"])):
-        out = r["outcome"]
-        if out not in ("finished", "error") and not out.startswith("error"):
-            out += f" ({r['sections_done']}/{r['sections']} sections)"
-        buf.write(f"| {r['course']} | {r['run']} | {r['sonar']} | {r['firmware']} | "
-                  f"{r['completeness_pct']:.0f}% | {r['accuracy_pct']:.0f}% | {r['time']} | {out} |\n")
-    buf.write("\n| firmware | sonar | runs | finished | collisions | 100%/100% | mean completeness "
-              "| mean accuracy | time of the finished runs |\n")
-    buf.write("|---|---|---:|---:|---:|---:|---:|---:|---:|\n")
-    for s in summary(rows):
-        buf.write(f"| {s['firmware']} | {s['sonar']} | {s['runs']} | {s['finished']} | {s['collisions']} | "
-                  f"{s['perfect']} | {s['completeness_pct']:.0f}% | {s['accuracy_pct']:.0f}% | "
-                  f"{s['time_finished']} |\n")
-    return buf.getvalue()
-
-
-def csv_text(rows: Sequence[dict]) -> str:
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=COLUMNS, lineterminator="\n")
-    w.writeheader()
-    for r in rows:
-        w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in COLUMNS})
-    return buf.getvalue()
-
-
-# ------------------------------------------------------------------ picture
-FW_COLOURS = ("tab:orange", "tab:blue", "tab:green", "tab:purple")
-
-
-def plot_grid(results: Sequence[dict], path: Path) -> None:
-    """One panel per (course, run) row and preset column; every firmware's path in it."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from robot_model.course import load_course
-
-    runs = sorted({(r["course_file"], r["run"]) for r in results},
-                  key=lambda k: (Path(k[0]).stem, k[1]))
-    presets = [p for p in PRESETS if any(r["sonar"] == p for r in results)]
-    presets += sorted({r["sonar"] for r in results} - set(presets))
-    fws = list(dict.fromkeys(r["firmware"] for r in results))
-    courses = {cf: load_course(cf) for cf, _ in runs}
-    fig, axes = plt.subplots(len(runs), len(presets), figsize=(5.0 * len(presets), 4.2 * len(runs)),
-                             squeeze=False)
-    for i, (cf, run) in enumerate(runs):
-        course = courses[cf]
-        followed = course.walls[course.run(run).follow].points_cm
-        for j, preset in enumerate(presets):
-            ax = axes[i][j]
-            for s in course.segments_cm():
-                ax.plot([s[0], s[2]], [s[1], s[3]], color="0.3", lw=1.2)
-            ax.plot(followed[:, 0], followed[:, 1], color="k", lw=2.2)
-            st = course.run(run).start
-            ax.plot([st.x_cm], [st.y_cm], "k^", ms=6)
-            notes = []
-            for k, fw in enumerate(fws):
-                r = next((x for x in results if x["course_file"] == cf and x["run"] == run
-                          and x["sonar"] == preset and x["firmware"] == fw), None)
-                if r is None:
-                    continue
-                pts = r.get("path") or []
-                if pts:
-                    xs, ys = zip(*pts)
-                    ax.plot(xs, ys, color=FW_COLOURS[k % len(FW_COLOURS)], lw=1.1,
-                            label=Path(fw).stem)
-                    if r.get("outcome") == "collision":
-                        ax.plot([xs[-1]], [ys[-1]], "x", color="red", ms=9, mew=2)
-                notes.append(f"{Path(fw).stem}: {r.get('completeness_pct', 0):.0f}/"
-                             f"{r.get('accuracy_pct', 0):.0f}% {_mmss(r.get('time_s'))} {r.get('outcome')}")
-            ax.set_aspect("equal", adjustable="datalim")
-            ax.set_title(f"{Path(cf).stem} / {run} / {preset}", fontsize=9)
-            ax.text(0.01, 0.01, "\n".join(notes), transform=ax.transAxes, fontsize=7,
-                    va="bottom", ha="left", bbox={"fc": "white", "alpha": 0.7, "lw": 0})
-            ax.tick_params(labelsize=7)
-            if i == 0 and j == 0:
-                ax.legend(fontsize=7, loc="upper right")
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=80)
-    plt.close(fig)
-    from tb.cosim.outputs import atomic_write
-    atomic_write(path, buf.getvalue())
-
-
-# ------------------------------------------------------------------ command
-def write_outputs(out: Path, results: Sequence[dict], title: str) -> list[dict]:
-    from tb.cosim.outputs import atomic_write
-    rows = rows_of(results)
-    out.mkdir(parents=True, exist_ok=True)
-    atomic_write(out / "compare.md", markdown(rows, title))
-    atomic_write(out / "compare.csv", csv_text(rows))
-    plot_grid(results, out / "paths.png")
-    from tb.cosim.replay_index import write_index
-    write_index(out, title or "scomp compare")   # every run's replay, with its score
-    return rows
-
-
-def _polyline(lengths: Sequence[float], turns: Sequence[float]) -> list[tuple[float, float]]:
-    x = y = h = 0.0
-    pts = [(0.0, 0.0)]
-    for i, length in enumerate(lengths):
-        x += length * math.cos(math.radians(h))
-        y += length * math.sin(math.radians(h))
-        pts.append((round(x, 2), round(y, 2)))
-        if i < len(turns):
-            h += turns[i]
-    return pts
-
-
-def _seg_gap(a, b, c, d) -> float:
-    def pd(p, a, b):
-        dx, dy = b[0] - a[0], b[1] - a[1]
-        t = max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)))
-        return math.hypot(p[0] - a[0] - t * dx, p[1] - a[1] - t * dy)
-    return min(pd(a, c, d), pd(b, c, d), pd(c, a, b), pd(d, a, b))
-
-
-def variant_course(seed: int) -> str:
-    """A course TOML the firmwares were not tuned on (deterministic in ``seed``):
-    one wall of 4-6 sections, 100-160 cm long, turning 90 degrees +- 0 or 10
-    either way (no two sections nearer than 90 cm unless they meet), in a room
-    150 cm round it; both faces followed, started 17/20/23 cm from the wall
-    and 0 or +-5 degrees off parallel."""
-    import random
-    rnd = random.Random(seed)
-    while True:
-        n = rnd.randint(4, 6)
-        lengths = [rnd.choice([100, 110, 122, 140, 160]) for _ in range(n)]
-        turns = [rnd.choice([-90, 90]) + rnd.choice([0, 0, 0, -10, 10]) for _ in range(n - 1)]
-        pts = _polyline(lengths, turns)
-        segs = list(zip(pts[:-1], pts[1:]))
-        if all(_seg_gap(*segs[i], *segs[j]) >= 90 for i in range(len(segs))
-               for j in range(i + 2, len(segs))):
-            break
-    d = rnd.choice([17, 20, 23]) + 10
-    head = rnd.choice([0, 0, -5, 5])
-    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-    x0, x1, y0, y1 = min(xs) - 150, max(xs) + 150, min(ys) - 150, max(ys) + 150
-    wall = ", ".join(f"[{x:g}, {y:g}]" for x, y in pts)
-    return (f'name = "variant{seed}"\n'
-            f'description = "generated by tb/tools/compare.py variant_course({seed})"\n'
-            "time_limit_s = 300\n\n"
-            f'[[walls]]\nid = "W"\npoints_cm = [{wall}]\n\n'
-            f'[[walls]]\nid = "room"\npoints_cm = [[{x0:g}, {y0:g}], [{x1:g}, {y0:g}], [{x1:g}, {y1:g}], '
-            f"[{x0:g}, {y1:g}], [{x0:g}, {y0:g}]]\n\n"
-            f'[[runs]]\nname = "Right Wall"\nside = "right"\nfollow = "W"\n'
-            f"start = {{ x_cm = 15, y_cm = {d}, heading_deg = {head} }}\nswitches = 0x0020\n\n"
-            f'[[runs]]\nname = "Left Wall"\nside = "left"\nfollow = "W"\n'
-            f"start = {{ x_cm = 15, y_cm = {-d}, heading_deg = {-head} }}\nswitches = 0x0420\n")
-
-
-def variant_seeds(text: str) -> list[int]:
-    """``COMPARE_VARIANTS``: ``N`` (seeds 1..N) or ``A-B`` (seeds A..B)."""
-    try:
-        if len(text) > 40:
-            raise ValueError
-        if "-" in text:
-            a, b = (int(x) for x in text.split("-", 1))
-            seeds = list(range(a, b + 1)) if 0 <= b - a < 10_000 else None
-        else:
-            n = int(text) if text.strip() else 0
-            seeds = list(range(1, n + 1)) if 0 <= n <= 10_000 else None
-        if seeds is None:
-            raise ValueError
-        return seeds
-    except ValueError:
-        raise UserError(f"COMPARE_VARIANTS={text!r}: give N or A-B (seeds of generated courses, at most 10000)") from None
-
-
-def write_variants(folder: Path, seeds: Sequence[int]) -> list[Path]:
-    from tb.cosim.outputs import atomic_write
-    folder.mkdir(parents=True, exist_ok=True)
-    out = []
-    for seed in seeds:
-        p = folder / f"variant{seed}.toml"
-        atomic_write(p, variant_course(seed))
-        out.append(p)
-    return out
-
-
 def course_files(folder: Path | None = None) -> list[Path]:
     folder = folder or ROOT / "courses"
     files = sorted(folder.glob("*.toml"))
@@ -466,48 +245,54 @@ def course_files(folder: Path | None = None) -> list[Path]:
 OUTPUT_FILES = ("compare.md", "compare.csv", "paths.png", "index.html")
 
 
+def _jobs(text: str | int) -> int:
+    """``--jobs`` / ``COMPARE_JOBS``: worker processes 0..256."""
+    try:
+        n = int(text)
+        if not 0 <= n <= 256:
+            raise ValueError
+        return n
+    except ValueError:
+        raise UserError(f"--jobs (or COMPARE_JOBS) {text!r}: give a number of worker processes 0..256") from None
+
+
 def cli_compare(args) -> int:
-    """``scomp compare --out DIR [--engine iss|rtl]``.  The --out folder is
-    locked for the comparison and its previous summary files are removed
-    before the first run (docs/promises.md)."""
-    from scomp.fileio import FolderLock, ensure_folder, os_error
+    """``scomp compare --out DIR [--engine iss|rtl] [--jobs N] [--variants N|A-B] ...``.
+    The --out folder is locked for the comparison and its previous summary
+    files are removed before the first run (docs/promises.md); each run's
+    line is printed as it ends, the tables at the end."""
+    from scomp.fileio import FolderLock, ensure_folder
+    from tb.tools.folders import remove_previous
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise UserError(f"--out {out}: exists and is not a folder")
     engine = getattr(args, "engine", None) or "iss"
+    seed = getattr(args, "seed", None) or 1
+    clk_hz = getattr(args, "clk_hz", None) or 100_000
     courses = course_files(getattr(args, "courses_dir", None))
-    var_text = os.environ.get("COMPARE_VARIANTS", "")
+    var_text = getattr(args, "variants", None)
+    var_text = os.environ.get("COMPARE_VARIANTS", "") if var_text is None else var_text
     seeds = variant_seeds(var_text)
-    n_var = len(seeds)
-    jobs_text = os.environ.get("COMPARE_JOBS", "0") or "0"
-    try:
-        n_jobs = int(jobs_text)
-        if not 0 <= n_jobs <= 256:
-            raise ValueError
-    except ValueError:
-        raise UserError(f"COMPARE_JOBS={jobs_text!r}: give a number of worker processes 0..256") from None
+    jobs = getattr(args, "jobs", None)
+    n_jobs = _jobs(os.environ.get("COMPARE_JOBS", "0") or "0" if jobs is None else jobs)
     ensure_folder(out, "--out folder")
     with FolderLock(out, "--out folder"):
-        for name in OUTPUT_FILES:
-            try:
-                (out / name).unlink()
-            except FileNotFoundError:
-                pass
-            except OSError as e:
-                raise os_error(out / name, e, "cannot remove the previous comparison's file") from None
+        remove_previous(out, OUTPUT_FILES, "comparison")
         if seeds:
             courses += write_variants(out / "variants", seeds)
         cases = plan(courses)
         t0 = time.perf_counter()
-        print(f"scomp compare: {len(cases)} runs ({len(FIRMWARES)} firmwares x {len(courses)} courses x "
-              f"their runs x {len(PRESETS)} sonar presets) on the {engine} engine ...", flush=True)
-        results = execute(cases, engine, out, jobs=n_jobs, board=getattr(args, "board", None))
+        log.info(f"scomp compare: {len(cases)} runs ({len(FIRMWARES)} firmwares x {len(courses)} courses x "
+                 f"their runs x {len(PRESETS)} sonar presets) on the {engine} engine ...")
+        results = execute(cases, engine, out, jobs=n_jobs, seed=seed, clk_hz=clk_hz,
+                          board=getattr(args, "board", None), show=run_line)
+        n_var = len(seeds)
         title = (f"Both firmwares on every course in courses/{f' and {n_var} variants' if n_var else ''} "
-                 f"(engine {engine}, seed 1, 100000 Hz, "
-                 f"`{'COMPARE_VARIANTS=%s ' % var_text if n_var else ''}scomp compare --engine {engine}`)")
+                 f"(engine {engine}, seed {seed}, {clk_hz} Hz, "
+                 f"`scomp compare --engine {engine}{f' --variants {var_text}' if n_var else ''}`)")
         rows = write_outputs(out, results, title)
-    print(markdown(rows, title), end="")
-    print(f"outputs: {out}/compare.md, compare.csv, paths.png, index.html (replays), runs/  "
-          f"({time.perf_counter() - t0:.0f} s)")
+    print("\n" + markdown(rows, title), end="")
+    log.info(f"outputs: {out}/compare.md, compare.csv, paths.png, index.html (replays), runs/  "
+             f"({time.perf_counter() - t0:.0f} s)")
     bad = [r for r in rows if r["outcome"].startswith("error")]
     return 1 if bad else 0

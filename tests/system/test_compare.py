@@ -69,7 +69,10 @@ def test_cli_compare_writes_table_csv_and_grid(courses, tmp_path, capsys, monkey
     rc = compare.cli_compare(Namespace(out=str(out), engine="iss", courses_dir=courses))
     assert rc == 0
     md = (out / "compare.md").read_text()
-    assert md == capsys.readouterr().out.split("outputs:")[0].split("...\n", 1)[1]
+    lines, tables = capsys.readouterr().out.split("\n\n", 1)
+    assert tables == md                      # the tables at the end, on stdout
+    lines = lines.splitlines()               # before them, each run's line as it ended
+    assert len(lines) == 8 and all(" / short / " in ln and ln.endswith("finished") for ln in lines), lines
     rows = list(csv.DictReader(io.StringIO((out / "compare.csv").read_text())))
     assert len(rows) == 8 and set(rows[0]) == set(compare.COLUMNS)
     for r in rows:                           # a straight wall: every run perfect
