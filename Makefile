@@ -48,13 +48,13 @@ sim: setup
 	@$(SCOMP) sim --course $(COURSE) \
 	  $(if $(FIRMWARE),--firmware $(FIRMWARE)) $(if $(SWITCHES),--switches $(SWITCHES)) \
 	  $(if $(SEED),--seed $(SEED)) $(if $(CLK_HZ),--clk-hz $(CLK_HZ)) \
-	  $(if $(filter 1 yes true,$(WAVES)),--waves) $(if $(OUT),--out $(OUT)) \
+	  $(if $(filter 1 yes true,$(WAVES)),--waves)$(if $(filter fst vcd,$(WAVES)),--waves $(WAVES)) $(if $(OUT),--out $(OUT)) \
 	  $(if $(ENGINE),--engine $(ENGINE)) $(if $(KEYS),--keys '$(KEYS)') \
 	  $(if $(RUN),--run '$(RUN)') $(if $(SONAR),--sonar $(SONAR)) \
 	  $(if $(BOARD),--board $(BOARD))
 
 bench: setup
-	@$(PY) -m tb.tools.bench --out build/bench.json
+	@$(SCOMP) bench --out build/bench.json
 
 compare: setup
 	@$(SCOMP) compare --out build/compare $(if $(BOARD),--board $(BOARD))

@@ -55,7 +55,8 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefau
 
     def _get_help_string(self, action: argparse.Action) -> str:
         text = action.help or ""
-        if ("default" in text or action.default in (None, False, [], argparse.SUPPRESS)
+        d = action.default
+        if ("default" in text or d is None or d is False or d == [] or d == argparse.SUPPRESS
                 or isinstance(action, (argparse._StoreTrueAction, argparse._CountAction,
                                        argparse._VersionAction, argparse._HelpAction))):
             return text
