@@ -12,23 +12,9 @@ import pytest
 from scomp import ROOT
 from scomp.errors import UserError
 from tb.tools import batch
+from tests.system.cases import DRIVE
 
-# Drives straight at speed 40 until the side sonar 5 reads under 15 cm (never, on
-# the straight course), so the run ends by reaching the end of the wall.
-STRAIGHT = """\
-        ORG     0
-Start:  LOAD    Sonar5       ; enable sonar 5 (LOAD: SCASM 2011's LOADI is a NOP word)
-        OUT     SONAREN
-Go:     LOAD    Speed
-        OUT     LVELCMD
-        OUT     RVELCMD
-        JUMP    Go
-Sonar5: DW      &B100000
-Speed:  DW      40
-SONAREN: EQU &HB2
-LVELCMD: EQU &H83
-RVELCMD: EQU &H8B
-"""
+STRAIGHT = DRIVE                    # never halts; on the straight course it reaches the wall's end
 
 BROKEN = "Start: LOAD Nowhere\n       JUMP Start\n"
 

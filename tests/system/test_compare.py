@@ -10,28 +10,11 @@ import pytest
 
 from scomp.errors import UserError
 from tb.tools import compare
+from tests.system.cases import straight_course
 
 ROOT = Path(__file__).resolve().parents[2]
 
-SHORT = """\
-name = "short"
-time_limit_s = 40
-[[walls]]
-id = "A"
-points_cm = [[0, 0], [80, 0], [160, 0]]
-[[runs]]
-name = "Right Wall"
-side = "right"
-follow = "A"
-start = { x_cm = 15, y_cm = 30, heading_deg = 0 }
-switches = 0x0020
-[[runs]]
-name = "Left Wall"
-side = "left"
-follow = "A"
-start = { x_cm = 15, y_cm = -30, heading_deg = 0 }
-switches = 0x0420
-"""
+SHORT = straight_course("short", 160, 40)
 
 
 @pytest.fixture
