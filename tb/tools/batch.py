@@ -5,7 +5,9 @@ own, so a firmware that never starts, a course that does not load or a
 simulator that hangs fails only its own row. Jobs run on a local pool (one
 worker per core by default) or, with ``--dask ADDRESS`` (``--dask local`` for a
 local cluster of worker processes), on a Dask distributed cluster: the
-scheduling is Dask's, the job function is the same.
+scheduling is Dask's, the job function is the same (Dask is the optional
+extra ``pip install -e '.[cluster]'``; tb/tools/batch_jobs.py runs the jobs).
+Jobs done / total show on a progress bar (tb/tools/progress.py).
 
 A batch file (TOML) may give the lists instead of the flags::
 
@@ -13,7 +15,7 @@ A batch file (TOML) may give the lists instead of the flags::
     courses  = ["demo", "courses/straight.toml"]
     seeds    = [1, 2]
     switches = []          # raw switch words; empty = each run's own
-    engine   = "rtl"       # or "iss"
+    engine   = "rtl"       # or "iss" (--engine wins)
     timeout_s = 900        # a job still running then is killed and reported
     jobs     = 0           # worker processes, 0 = one per core
 

@@ -148,3 +148,31 @@ def test_board_profile_reaches_every_job(tmp_path, monkeypatch):
     f.write_text('board = "de2"\n')
     with pytest.raises(UserError, match=r"b\.toml: key 'board'"):
         batch.load_batch_file(f)
+
+
+def test_clk_hz_and_engine_reach_every_job(tmp_path, monkeypatch):
+    """--clk-hz goes to every job's `scomp sim`; --engine wins over the batch
+    file's engine, which wins over the default (rtl)."""
+    from tb.tools import batch_jobs
+    (tmp_path / "a.asm").write_text(STRAIGHT)
+    spec = tmp_path / "b.toml"
+    spec.write_text('engine = "iss"\n')
+    jobs, _ = batch.plan(_args(spec=str(spec), engine=None, clk_hz=200_000, firmware=[str(tmp_path / "a.asm")],
+                               course=["straight"], out=str(tmp_path / "o")))
+    assert jobs[0].clk_hz == 200_000 and jobs[0].engine == "iss"
+    jobs2, _ = batch.plan(_args(engine=None, firmware=[str(tmp_path / "a.asm")], course=["straight"],
+                                out=str(tmp_path / "o")))
+    assert jobs2[0].engine == "rtl" and jobs2[0].clk_hz == 100_000
+    seen = []
+
+    class Done(Exception):
+        pass
+
+    def fake_popen(cmd, *a, **kw):
+        seen.append(cmd)
+        raise Done
+    monkeypatch.setattr(batch_jobs.subprocess, "Popen", fake_popen)
+    with pytest.raises(Done):
+        batch.run_job(jobs[0])
+    assert seen[0][seen[0].index("--clk-hz") + 1] == "200000"
+    assert seen[0][seen[0].index("--engine") + 1] == "iss"
