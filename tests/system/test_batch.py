@@ -19,6 +19,23 @@ STRAIGHT = DRIVE                    # never halts; on the straight course it rea
 BROKEN = "Start: LOAD Nowhere\n       JUMP Start\n"
 
 
+def _job_command(job, monkeypatch) -> list[str]:
+    """The ``scomp sim`` command line ``run_job`` starts for ``job`` (not run)."""
+    from tb.tools import batch_jobs
+    seen = []
+
+    class Started(Exception):
+        pass
+
+    def fake_popen(cmd, *a, **kw):
+        seen.append(cmd)
+        raise Started
+    monkeypatch.setattr(batch_jobs.subprocess, "Popen", fake_popen)
+    with pytest.raises(Started):
+        batch.run_job(job)
+    return seen[0]
+
+
 def _args(**kw) -> argparse.Namespace:
     base = dict(spec=None, firmware=[], course=[], seed=[], switches=[], engine="iss",
                 jobs=0, dask=None, out=None)
@@ -153,7 +170,6 @@ def test_board_profile_reaches_every_job(tmp_path, monkeypatch):
 def test_clk_hz_and_engine_reach_every_job(tmp_path, monkeypatch):
     """--clk-hz goes to every job's `scomp sim`; --engine wins over the batch
     file's engine, which wins over the default (rtl)."""
-    from tb.tools import batch_jobs
     (tmp_path / "a.asm").write_text(STRAIGHT)
     spec = tmp_path / "b.toml"
     spec.write_text('engine = "iss"\n')
@@ -163,16 +179,29 @@ def test_clk_hz_and_engine_reach_every_job(tmp_path, monkeypatch):
     jobs2, _ = batch.plan(_args(engine=None, firmware=[str(tmp_path / "a.asm")], course=["straight"],
                                 out=str(tmp_path / "o")))
     assert jobs2[0].engine == "rtl" and jobs2[0].clk_hz == 100_000
-    seen = []
+    cmd = _job_command(jobs[0], monkeypatch)
+    assert cmd[cmd.index("--board") + 1] == "course"
+    jobs, _ = batch.plan(_args(firmware=[str(tmp_path / "a.asm")], course=["straight"], out=str(tmp_path / "o")))
+    assert jobs[0].board is None
+    f = tmp_path / "b.toml"
+    f.write_text('board = "seed-fixed"\n')
+    assert batch.load_batch_file(f)["board"] == "seed-fixed"
+    f.write_text('board = "de2"\n')
+    with pytest.raises(UserError, match=r"b\.toml: key 'board'"):
+        batch.load_batch_file(f)
 
-    class Done(Exception):
-        pass
 
-    def fake_popen(cmd, *a, **kw):
-        seen.append(cmd)
-        raise Done
-    monkeypatch.setattr(batch_jobs.subprocess, "Popen", fake_popen)
-    with pytest.raises(Done):
-        batch.run_job(jobs[0])
-    assert seen[0][seen[0].index("--clk-hz") + 1] == "200000"
-    assert seen[0][seen[0].index("--engine") + 1] == "iss"
+def test_clk_hz_and_engine_reach_every_job(tmp_path, monkeypatch):
+    """--clk-hz goes to every job's `scomp sim`; --engine wins over the batch
+    file's engine, which wins over the default (rtl)."""
+    (tmp_path / "a.asm").write_text(STRAIGHT)
+    spec = tmp_path / "b.toml"
+    spec.write_text('engine = "iss"\n')
+    jobs, _ = batch.plan(_args(spec=str(spec), engine=None, clk_hz=200_000, firmware=[str(tmp_path / "a.asm")],
+                               course=["straight"], out=str(tmp_path / "o")))
+    assert jobs[0].clk_hz == 200_000 and jobs[0].engine == "iss"
+    jobs2, _ = batch.plan(_args(engine=None, firmware=[str(tmp_path / "a.asm")], course=["straight"],
+                                out=str(tmp_path / "o")))
+    assert jobs2[0].engine == "rtl" and jobs2[0].clk_hz == 100_000
+    cmd = _job_command(jobs[0], monkeypatch)
+    assert cmd[cmd.index("--clk-hz") + 1] == "200000" and cmd[cmd.index("--engine") + 1] == "iss"
