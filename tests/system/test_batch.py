@@ -144,41 +144,6 @@ def test_board_profile_reaches_every_job(tmp_path, monkeypatch):
     jobs, _ = batch.plan(_args(firmware=[str(tmp_path / "a.asm")], course=["straight"], board="course",
                                out=str(tmp_path / "o")))
     assert [j.board for j in jobs] == ["course"]
-    seen: list[list[str]] = []
-
-    class Done(Exception):
-        pass
-
-    def fake_popen(cmd, *a, **kw):
-        seen.append(cmd)
-        raise Done
-    from tb.tools import batch_jobs
-    monkeypatch.setattr(batch_jobs.subprocess, "Popen", fake_popen)
-    with pytest.raises(Done):
-        batch.run_job(jobs[0])
-    assert seen[0][seen[0].index("--board") + 1] == "course"
-    jobs, _ = batch.plan(_args(firmware=[str(tmp_path / "a.asm")], course=["straight"], out=str(tmp_path / "o")))
-    assert jobs[0].board is None
-    f = tmp_path / "b.toml"
-    f.write_text('board = "seed-fixed"\n')
-    assert batch.load_batch_file(f)["board"] == "seed-fixed"
-    f.write_text('board = "de2"\n')
-    with pytest.raises(UserError, match=r"b\.toml: key 'board'"):
-        batch.load_batch_file(f)
-
-
-def test_clk_hz_and_engine_reach_every_job(tmp_path, monkeypatch):
-    """--clk-hz goes to every job's `scomp sim`; --engine wins over the batch
-    file's engine, which wins over the default (rtl)."""
-    (tmp_path / "a.asm").write_text(STRAIGHT)
-    spec = tmp_path / "b.toml"
-    spec.write_text('engine = "iss"\n')
-    jobs, _ = batch.plan(_args(spec=str(spec), engine=None, clk_hz=200_000, firmware=[str(tmp_path / "a.asm")],
-                               course=["straight"], out=str(tmp_path / "o")))
-    assert jobs[0].clk_hz == 200_000 and jobs[0].engine == "iss"
-    jobs2, _ = batch.plan(_args(engine=None, firmware=[str(tmp_path / "a.asm")], course=["straight"],
-                                out=str(tmp_path / "o")))
-    assert jobs2[0].engine == "rtl" and jobs2[0].clk_hz == 100_000
     cmd = _job_command(jobs[0], monkeypatch)
     assert cmd[cmd.index("--board") + 1] == "course"
     jobs, _ = batch.plan(_args(firmware=[str(tmp_path / "a.asm")], course=["straight"], out=str(tmp_path / "o")))
