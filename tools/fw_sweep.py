@@ -12,7 +12,6 @@ Used to tune firmware/wallfollow*.asm (docs/firmware.md).
 """
 from __future__ import annotations
 
-import argparse
 import itertools
 import json
 import re
@@ -61,16 +60,19 @@ def one(fw: Path, course: str, run: str, sonar: str, seed: int, switches: str | 
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("firmware")
-    ap.add_argument("--set", action="append", default=[], help="TU_X=v1,v2,... (TU_X+TU_Y=...: tied)")
-    ap.add_argument("--course", default="demo", help="comma list")
-    ap.add_argument("--seeds", default="1")
-    ap.add_argument("--sonar", default="realistic")
-    ap.add_argument("--switches", default=None, help="speed word; SW10 added for left runs")
-    ap.add_argument("--engine", default="iss")
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--runs", default=None, help="comma list of run names")
+    sys.path.insert(0, str(ROOT))
+    from tb.tools.args import ENGINES, Parser
+    ap = Parser(prog="tools/fw_sweep.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("firmware", help="the firmware source, relative to the repository")
+    ap.add_argument("--set", action="append", default=[], metavar="TU_X=v1,v2",
+                    help="values of one tunable (TU_X+TU_Y=...: tied); repeatable (default: none)")
+    ap.add_argument("--course", default="demo", help="courses, a comma list")
+    ap.add_argument("--seeds", default="1", help="run seeds, a comma list")
+    ap.add_argument("--sonar", default="realistic", help="sonar presets, a comma list")
+    ap.add_argument("--switches", default=None, help="speed word; SW10 added for left runs (default: each run's)")
+    ap.add_argument("--engine", default="iss", choices=ENGINES, help="the engine of every run")
+    ap.add_argument("--jobs", type=int, default=2, help="runs at once")
+    ap.add_argument("--runs", default=None, help="run names, a comma list (default: every run)")
     a = ap.parse_args()
     src = (ROOT / a.firmware).read_text()
     names, choices = [], []

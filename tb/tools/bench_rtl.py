@@ -159,7 +159,8 @@ def measure_all(cycles: int = 2_000_000, repeat: int = 3, backends: list[str] | 
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m tb.tools.bench_rtl", description=__doc__.splitlines()[0])
+    from tb.tools.args import Parser
+    p = Parser(prog="python -m tb.tools.bench_rtl", description=__doc__.splitlines()[0])
     p.add_argument("--cycles", type=int, default=2_000_000, help="clocks per timed run (default 2000000)")
     p.add_argument("--repeat", type=int, default=3, help="runs per figure, the best is kept (default 3)")
     p.add_argument("--backend", action="append", choices=["mcode", "llvm"],
