@@ -164,10 +164,10 @@ def cosim_demo(firmware: Path, clk_hz: int, engine: str, out: Path, run: str | N
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """``scomp bench``'s flags (and ``python -m tb.tools.bench``'s)."""
     from tb.tools import args as A
-    A.add_out(p, str(ROOT / "build" / "bench.json"), "the figures' JSON file")
+    A.add_out(p, "build/bench.json", "the figures' JSON file (relative: to the repository)")
     A.add_clk_hz(p)
-    p.add_argument("--firmware", type=A.name, default=str(ROOT / "firmware" / "wallfollow.asm"), metavar="FILE",
-                   help="SCOMP assembly")
+    p.add_argument("--firmware", type=A.name, default="firmware/wallfollow.asm", metavar="FILE",
+                   help="SCOMP assembly (relative: to the working folder, else the repository)")
     p.add_argument("--bare-s", type=A.finite_float(0.001, 3600.0), default=30.0, metavar="SECONDS",
                    help="simulated seconds of the stand-in bare-GHDL run")
     p.add_argument("--skip-iss-sim", action="store_true", help="do not also time the demo on the ISS engine")
@@ -250,7 +250,8 @@ def run(args: argparse.Namespace) -> int:
     from tb.tools.bench_iss import measure
     from tb.tools.progress import Progress
 
-    firmware = Path(args.firmware).resolve()
+    firmware = Path(args.firmware)
+    firmware = (firmware if firmware.is_absolute() or firmware.is_file() else ROOT / firmware).resolve()
     work = ROOT / "build" / "bench"
     mif = _firmware_mif(firmware, work / "firmware.mif")
     log.info(f"bench: GHDL back end {ghdl.backend()}, CLK_HZ {args.clk_hz}")
@@ -274,7 +275,7 @@ def run(args: argparse.Namespace) -> int:
             from tb.tools.bench_verilator import figures
             result.update(figures(firmware, args.clk_hz, skip_12m5=args.skip_12m5))
             progress.advance()
-    out = Path(args.out)
+    out = Path(args.out) if Path(args.out).is_absolute() else ROOT / args.out
     out.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(out, json.dumps(result, indent=2) + "\n")
     w = max(len(k) for k in result)
