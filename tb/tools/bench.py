@@ -164,7 +164,8 @@ def cosim_demo(firmware: Path, clk_hz: int, engine: str, out: Path, run: str | N
 def add_arguments(p: argparse.ArgumentParser) -> None:
     """``scomp bench``'s flags (and ``python -m tb.tools.bench``'s)."""
     from tb.tools import args as A
-    A.add_out(p, "build/bench.json", "the figures' JSON file (relative: to the repository)")
+    p.add_argument("--out", type=A.name, metavar="PATH",
+                   help="the figures' JSON file (default: build/bench.json in the repository)")
     A.add_clk_hz(p)
     p.add_argument("--firmware", type=A.name, default="firmware/wallfollow.asm", metavar="FILE",
                    help="SCOMP assembly (relative: to the working folder, else the repository)")
@@ -275,7 +276,7 @@ def run(args: argparse.Namespace) -> int:
             from tb.tools.bench_verilator import figures
             result.update(figures(firmware, args.clk_hz, skip_12m5=args.skip_12m5))
             progress.advance()
-    out = Path(args.out) if Path(args.out).is_absolute() else ROOT / args.out
+    out = Path(args.out) if args.out else ROOT / "build" / "bench.json"
     out.parent.mkdir(parents=True, exist_ok=True)
     atomic_write(out, json.dumps(result, indent=2) + "\n")
     w = max(len(k) for k in result)
