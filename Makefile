@@ -48,7 +48,7 @@ sim: setup
 	@$(SCOMP) sim --course $(COURSE) \
 	  $(if $(FIRMWARE),--firmware $(FIRMWARE)) $(if $(SWITCHES),--switches $(SWITCHES)) \
 	  $(if $(SEED),--seed $(SEED)) $(if $(CLK_HZ),--clk-hz $(CLK_HZ)) \
-	  $(if $(filter 1 yes true,$(WAVES)),--waves) $(if $(OUT),--out $(OUT)) \
+	  $(if $(filter 1 yes true fst,$(WAVES)),--waves)$(if $(filter vcd,$(WAVES)),--waves vcd) $(if $(OUT),--out $(OUT)) \
 	  $(if $(ENGINE),--engine $(ENGINE)) $(if $(KEYS),--keys '$(KEYS)') \
 	  $(if $(RUN),--run '$(RUN)') $(if $(SONAR),--sonar $(SONAR)) \
 	  $(if $(BOARD),--board $(BOARD))

@@ -137,7 +137,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="run seed: the phase of the free-running 10 Hz/10 kHz divider (default 1)")
     r.add_argument("--json", action="store_true", help="print one JSON line")
     r.add_argument("--trace", type=_name, help="write one line per instruction to this file")
-    r.add_argument("--waves", type=_name, help="(rtl) write a VCD of the run to this file")
+    r.add_argument("--waves", type=_name, help="(rtl) dump the run's signals to this file: FST (.fst) or VCD "
+                   "(.vcd) by its name, and a GTKWave save file beside it (<file>.gtkw)")
 
     s = sub.add_parser("sim", help="co-simulate firmware driving the AmigoBot around a course")
     s.add_argument("--course", required=True, type=_name, help="a name in courses/ or a path to a .toml")
@@ -154,7 +155,9 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--robot", type=_name, help="robot description TOML (default robot_model/amigobot.toml)")
     s.add_argument("--keys", type=_key_schedule, help="the operator's key presses, 'KEYk@AT[:HOLD],...' in simulated "
                    "seconds (default 'KEY3@0.5:0.2,KEY2@1.0:0.2'; KEY0 resets SCOMP)")
-    s.add_argument("--waves", action="store_true", help="also write VCD dumps")
+    s.add_argument("--waves", nargs="?", const="fst", choices=("fst", "vcd"),
+                   help="(rtl) also dump the board's and the plant's signals, FST (the default) or VCD, "
+                        "with waves.gtkw for GTKWave")
     s.add_argument("--out", type=_name, help="output folder (default build/sim)")
     s.add_argument("--json", action="store_true", help="print each result.json line")
     s.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -38,6 +38,7 @@ from typing import Sequence
 
 from scomp.devices import POWER_ON_EPOCH, RESET_TO_FETCH, Board
 from scomp.iss import Iss
+from scomp.errors import UserError
 from scomp.signals import Terminated
 from tb.cosim.session import BoardInputs, BoardOutputs, CosimSession
 
@@ -108,6 +109,9 @@ class _SteppedBus:
 def run_session_iss(session: CosimSession, words: Sequence[int], profile: str = "seed") -> dict:
     """Run ``session`` to its end with the ISS executing ``words`` (1024 words) on
     the board of profile ``profile``."""
+    if session.waves:
+        raise UserError("--waves: the ISS engine has no HDL to dump; use --engine rtl (GHDL dumps "
+                        "the board and the plant)")
     board = Board(clk_hz=session.clk_hz, profile=profile, phase=session.divider_phase)
     assert board.epoch == POWER_ON_EPOCH
     bus = _SteppedBus(session, board)

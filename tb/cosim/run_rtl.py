@@ -14,16 +14,17 @@ returns the same dict as the ISS's ``scomp run --json``, plus ``"board"``.
 * GHDL's output goes to ``ghdl.log`` in the run's folder under ``build/run/``;
   the folder is removed after a good run and kept, named in the error, after a
   failed one.
-* ``waves="file.vcd"`` dumps a VCD of the signals in :data:`WAVE_SIGNALS`.
+* ``waves="file.fst"`` (or ``.vcd``) dumps the board's signals of
+  :data:`tb.cosim.waves.WAVE_GROUPS` in that format (by the name's suffix).
 """
 from __future__ import annotations
 
 import hashlib
 import json
-import os
 import shutil
 import tempfile
 from pathlib import Path
+from typing import Callable
 
 from scomp import ROOT
 from scomp.errors import UserError
@@ -35,47 +36,6 @@ RUN_DIR = ROOT / "build" / "run"
 MEM_WORDS = 1024
 #: GHDL's time is a 64-bit count of fs: about 9223 s can be simulated
 MAX_SIM_S = 9000.0
-
-#: signals in the VCD of ``waves`` (GHDL --read-wave-opt syntax)
-WAVE_SIGNALS = """\
-$ version 1.1
-/board_sim/clk
-/board_sim/key_i
-/board_sim/sw_i
-/board_sim/rstn_o
-/board_sim/pc_o
-/board_sim/ac_o
-/board_sim/ir_o
-/board_sim/fetch_o
-/board_sim/halt_o
-/board_sim/board/io_addr
-/board_sim/board/io_data_out
-/board_sim/board/io_data_in
-/board_sim/board/live_bus
-/board_sim/board/io_cycle
-/board_sim/board/io_write
-/board_sim/ledr_o
-/board_sim/ledg_o
-/board_sim/hex0_o
-/board_sim/hex1_o
-/board_sim/hex2_o
-/board_sim/hex3_o
-/board_sim/hex4_o
-/board_sim/hex5_o
-/board_sim/hex6_o
-/board_sim/hex7_o
-/board_sim/lcd_on_o
-/board_sim/lcd_rs_o
-/board_sim/lcd_en_o
-/board_sim/lcd_data_o
-/board_sim/lvelcmd_o
-/board_sim/rvelcmd_o
-/board_sim/sonaren_o
-/board_sim/lcd_line1_o
-/board_sim/cycles_o
-/board_sim/instructions_o
-"""
-
 
 #: the board profiles (de2_top's BOARD_PROFILE generic)
 PROFILES = {"course": 0, "seed": 1, "seed-fixed": 2}
@@ -118,7 +78,7 @@ def build_board() -> Path:
     return folder
 
 
-def _validate(words: list[int], max_cycles: int, clk_hz: int, switches: int, phase: int) -> list[int]:
+def _validate(words: list[int], max_cycles: int, clk_hz: int, switches: int, phase: int, di: int) -> list[int]:
     if len(words) > MEM_WORDS:
         raise UserError(f"the program has {len(words)} words; SCOMP's memory holds {MEM_WORDS}")
     if not 0 <= max_cycles < 2**32:
@@ -129,63 +89,40 @@ def _validate(words: list[int], max_cycles: int, clk_hz: int, switches: int, pha
         raise UserError(f"divider phase {phase}: must be 0 .. CLK_HZ/10 - 1 = {clk_hz // 10 - 1}")
     if not 0 <= switches <= 0x3FFFF:
         raise UserError(f"--switches {switches:#x}: the DE2 has 18 switches (0..0x3FFFF)")
+    if not 0 <= di < 2**11:
+        raise UserError(f"di {di:#x}: the robot has 11 digital inputs (0..0x7FF)")
     return [int(w) & 0xFFFF for w in words] + [0] * (MEM_WORDS - len(words))
 
 
-def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switches: int = 0,
-                waves: str | None = None, *, board: str | int = "seed", phase: int = 0, di: int = 0,
-                keep: bool = False) -> dict:
-    """Run ``words`` from reset on the RTL board; the ``scomp run --json`` dict with ``"board"``.
+def stop_s(max_cycles: int, clk_hz: int) -> float:
+    """The simulator's backstop: the run, the LCD's settling (<= 1 s simulated) and
+    margin, within GHDL's time range."""
+    return min((max_cycles + 1000) / clk_hz + 2.0, MAX_SIM_S)
 
-    ``board`` is the profile (course, seed, seed-fixed), ``phase`` the 10 Hz/10 kHz
-    divider's count at time 0 (``scomp.devices.divider_phase(seed, clk_hz)``), ``di``
-    the robot's digital inputs DI10..DI0 (XIO bits 13..3).
-    """
-    from scomp.mif import write_mif
 
-    profile = profile_number(board)
-    image = _validate(words, max_cycles, clk_hz, switches, phase)
-    if not 0 <= di < 2**11:
-        raise UserError(f"di {di:#x}: the robot has 11 digital inputs (0..0x7FF)")
-    build_board()
+def program_run(what: str, prefix: str, log_name: str, keep: bool, cfg: dict,
+                simulate: Callable[[Path, dict, Path], None]) -> dict:
+    """Run a program in a new folder under build/run/ and return its result:
+    ``simulate(work, cfg, log)`` runs the simulator with top_run's ``$SCOMP_RUN``
+    config ``cfg`` (``"result"`` added: the file top_run writes). The folder is
+    removed after a good run unless ``keep`` (then ``"run_dir"`` names it), kept
+    and named in the error after a failed one. ``what`` names the engine in errors."""
     RUN_DIR.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix="run-", dir=RUN_DIR))
+    work = Path(tempfile.mkdtemp(prefix=prefix, dir=RUN_DIR))
+    log = work / log_name
+    result_path = work / "result.json"
     ok = False
-    log = work / "ghdl.log"
     try:
-        mif = work / "scomp.mif"
-        write_mif(mif, image)
-        result_path = work / "result.json"
-        cfg = {"result": str(result_path), "clk_hz": clk_hz, "max_cycles": max_cycles,
-               "switches": switches, "di": di, "max_sim_s": MAX_SIM_S - 1.0}
-        vcd = wave_opt = None
-        if waves:
-            vcd = Path(waves).resolve()
-            if not vcd.parent.is_dir():
-                raise UserError(f"--waves {waves}: folder {vcd.parent} does not exist")
-            wave_opt = work / "waves.opt"
-            wave_opt.write_text(WAVE_SIGNALS)
-        # the run, the LCD's settling (<= 1 s simulated) and margin, within GHDL's time range
-        stop_s = min((max_cycles + 1000) / clk_hz + 2.0, MAX_SIM_S)
         try:
-            ghdl.run(
-                BOARD_BUILD, BOARD_TOP, "tb.cosim.top_run",
-                parameters={"CLK_HZ": clk_hz, "MEM_INIT_FILE": str(mif),
-                            "BOARD_PROFILE": profile, "DIVIDER_PHASE": phase},
-                extra_env={"SCOMP_RUN": json.dumps(cfg)},
-                stop_time=f"{int(stop_s * 1000) + 1}ms",
-                vcd=vcd, wave_opt=wave_opt,
-                results_xml=work / "results.xml",
-                log_file=log, quiet=True,
-            )
+            simulate(work, {**cfg, "result": str(result_path), "max_sim_s": MAX_SIM_S - 1.0}, log)
         except (RuntimeError, SystemExit, OSError):
             pass   # judged by the result file below
         if not result_path.exists():
-            raise UserError(f"the RTL simulation ended without a result; see {log}:\n" + _tail(log))
+            raise UserError(f"the {what} simulation ended without a result; see {log}:\n" + _tail(log))
         res = json.loads(result_path.read_text())
         error = res.pop("error", None)
         if error:
-            raise UserError(f"the RTL simulation failed: {error}; see {log}")
+            raise UserError(f"the {what} simulation failed: {error}; see {log}")
         ok = True
         if keep:
             res["run_dir"] = str(work)
@@ -195,6 +132,54 @@ def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switch
     finally:
         if ok and not keep:
             shutil.rmtree(work, ignore_errors=True)
+
+
+def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switches: int = 0,
+                waves: str | None = None, *, board: str | int = "seed", phase: int = 0, di: int = 0,
+                keep: bool = False) -> dict:
+    """Run ``words`` from reset on the RTL board; the ``scomp run --json`` dict with ``"board"``.
+
+    ``board`` is the profile (course, seed, seed-fixed), ``phase`` the 10 Hz/10 kHz
+    divider's count at time 0 (``scomp.devices.divider_phase(seed, clk_hz)``), ``di``
+    the robot's digital inputs DI10..DI0 (XIO bits 13..3). ``waves``: a dump file,
+    FST or VCD by its suffix (``.fst``, ``.vcd``), with a GTKWave save file beside it
+    (``<waves>.gtkw``).
+    """
+    from scomp.mif import write_mif
+    from tb.cosim import waves as wv
+
+    profile = profile_number(board)
+    image = _validate(words, max_cycles, clk_hz, switches, phase, di)
+    dump = None
+    if waves:
+        dump = Path(waves).resolve()
+        wv.format_of(dump)
+        if not dump.parent.is_dir():
+            raise UserError(f"--waves {waves}: folder {dump.parent} does not exist")
+    build_board()
+
+    def simulate(work: Path, cfg: dict, log: Path) -> None:
+        mif = work / "scomp.mif"
+        write_mif(mif, image)
+        wave_opt = None
+        if dump is not None:
+            wave_opt = work / "waves.opt"
+            wv.write_wave_opt(wave_opt, "run")
+        ghdl.run(
+            BOARD_BUILD, BOARD_TOP, "tb.cosim.top_run",
+            parameters={"CLK_HZ": clk_hz, "MEM_INIT_FILE": str(mif),
+                        "BOARD_PROFILE": profile, "DIVIDER_PHASE": phase},
+            extra_env={"SCOMP_RUN": json.dumps(cfg)},
+            stop_time=f"{int(stop_s(max_cycles, clk_hz) * 1000) + 1}ms",
+            vcd=dump, wave_opt=wave_opt, results_xml=work / "results.xml", log_file=log, quiet=True)
+
+    res = program_run("RTL", "run-", "ghdl.log", keep, {"clk_hz": clk_hz, "max_cycles": max_cycles,
+                                                         "switches": switches, "di": di}, simulate)
+    if dump is not None and dump.exists():
+        wv.finish_dump(dump)
+        sim_fs = int(round(res["cycles"] / clk_hz * 1e15)) if res.get("cycles") else 0
+        wv.write_gtkw(dump.with_name(dump.name + ".gtkw"), dump, max(sim_fs, 1), "run")
+    return res
 
 
 def _tail(log: Path, n: int = 15) -> str:

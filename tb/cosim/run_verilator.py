@@ -15,17 +15,13 @@ engine's. Differences from the GHDL engine:
 from __future__ import annotations
 
 import json
-import shutil
-import tempfile
 from pathlib import Path
 
-from scomp import ROOT
 from scomp.errors import UserError
 from tb.simulators import ghdl, verilator
-from tb.cosim.run_rtl import MAX_SIM_S, MEM_WORDS, _tail, _validate, profile_number
+from tb.cosim.run_rtl import MEM_WORDS, _validate, profile_number, program_run, stop_s
 
 BOARD_TOP = "board_sim"
-RUN_DIR = ROOT / "build" / "run"
 #: analysis order for the conversion: the packages first, de2_top's users last
 _FIRST = ["scomp_pkg.vhd", "mif_pkg.vhd"]
 _LAST = ["hex_disp.vhd", "hex_disp4.vhd", "vel_control.vhd", "robot_io.vhd", "de2_top.vhd"]
@@ -66,40 +62,16 @@ def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switch
     if waves:
         raise UserError("--waves: the Verilator engine writes no waveforms; use --engine rtl (GHDL)")
     profile = profile_number(board)
-    image = _validate(words, max_cycles, clk_hz, switches, phase)
-    if not 0 <= di < 2**11:
-        raise UserError(f"di {di:#x}: the robot has 11 digital inputs (0..0x7FF)")
+    image = _validate(words, max_cycles, clk_hz, switches, phase, di)
     name = build_board(clk_hz, profile, phase)
-    RUN_DIR.mkdir(parents=True, exist_ok=True)
-    work = Path(tempfile.mkdtemp(prefix="run-vl-", dir=RUN_DIR))
-    ok = False
-    log = work / "verilator.log"
-    try:
+
+    def simulate(work: Path, cfg: dict, log: Path) -> None:
         hex_file = verilator.write_hex(work / "scomp.hex", image[:MEM_WORDS])
-        result_path = work / "result.json"
-        cfg = {"result": str(result_path), "clk_hz": clk_hz, "max_cycles": max_cycles,
-               "switches": switches, "di": di, "max_sim_s": MAX_SIM_S - 1.0}
-        stop_s = min((max_cycles + 1000) / clk_hz + 2.0, MAX_SIM_S)
-        try:
-            verilator.run(name, BOARD_TOP, "tb.cosim.top_run",
-                          plusargs={"clk_hz": clk_hz, "mem_hex": hex_file.resolve(),
-                                    "stop_ps": int(stop_s * 1e12) + 1},
-                          extra_env={"SCOMP_RUN": json.dumps(cfg)},
-                          results_xml=work / "results.xml", log_file=log, quiet=True)
-        except (RuntimeError, SystemExit, OSError):
-            pass   # judged by the result file below
-        if not result_path.exists():
-            raise UserError(f"the Verilator simulation ended without a result; see {log}:\n" + _tail(log))
-        res = json.loads(result_path.read_text())
-        error = res.pop("error", None)
-        if error:
-            raise UserError(f"the Verilator simulation failed: {error}; see {log}")
-        ok = True
-        if keep:
-            res["run_dir"] = str(work)
-        else:
-            res.pop("lcd_violations", None)
-        return res
-    finally:
-        if ok and not keep:
-            shutil.rmtree(work, ignore_errors=True)
+        verilator.run(name, BOARD_TOP, "tb.cosim.top_run",
+                      plusargs={"clk_hz": clk_hz, "mem_hex": hex_file.resolve(),
+                                "stop_ps": int(stop_s(max_cycles, clk_hz) * 1e12) + 1},
+                      extra_env={"SCOMP_RUN": json.dumps(cfg)},
+                      results_xml=work / "results.xml", log_file=log, quiet=True)
+
+    return program_run("Verilator", "run-vl-", "verilator.log", keep,
+                       {"clk_hz": clk_hz, "max_cycles": max_cycles, "switches": switches, "di": di}, simulate)

@@ -1,25 +1,22 @@
-"""cocotb side of the co-simulation (runs inside GHDL; pytest never imports it).
+"""cocotb side of the co-simulation (runs inside GHDL or Verilator; pytest never imports it).
 
 The session (the plant, scoring, outputs) runs in the parent process
-(:mod:`tb.cosim.rtl_engine`, which explains the link and why). This coroutine
-connects to it through the Unix socket named in ``$SCOMP_COSIM``, applies the
-inputs it sends to ``board_sim``'s ports, lets GHDL run one plant step on its
-own (the clock is generated in VHDL, so no Python runs per clock or per bus
-cycle), sends back the board's outputs, and so on until the parent says the
-run has ended.
+(:mod:`tb.cosim.rtl_engine`, which explains the link and why; the messages are
+:mod:`tb.cosim.link`'s). This coroutine connects to it through the Unix socket
+named in ``$SCOMP_COSIM``, applies the inputs it sends to ``board_sim``'s
+ports, lets the simulator run one plant step on its own (the clock is
+generated in HDL, so no Python runs per clock or per bus cycle), sends back the
+board's outputs, and so on until the parent says the run has ended. With waves
+the inputs carry the plant's state too, written to board_sim's ``plant_*_i``
+ports (:mod:`tb.cosim.waves`).
 
-Python's share of each 5 ms step is what keeps GHDL waiting, so each step is
-a raw GPI timed callback (:class:`_PlantSteps`, one trigger for the whole
-run: an ``await Timer`` per step resumes the coroutine through cocotb's
-scheduler, measured 10-40 us a step against 0-5 us), the ports are read and
-written through cocotb's raw GPI handles (``handle._handle``: a
-``.value`` read builds a LogicArray and a write re-checks the range, 2-3 us
-each; the raw calls are what those do underneath, with the same write action
-as ``COCOTB_TRUST_INERTIAL_WRITES=1``), an input port is written only when its
-value changes, and the display is read, decoded and sent only when board_sim's
-count of display changes (``view_changes_o``) moved since the last sample (the
-session records a view only when it changes, so not sending an unchanged one
-is the same).
+Python's share of each 5 ms step is what keeps the simulator waiting, so the
+steps and the port accesses go through :mod:`tb.cosim.gpi` (the one module
+using cocotb internals; it says why and what the public route costs), an input
+port is written only when its value changes, and the display is read, decoded
+and sent only when board_sim's count of display changes (``view_changes_o``)
+moved since the last sample (the session records a view only when it changes,
+so not sending an unchanged one is the same).
 """
 from __future__ import annotations
 
@@ -29,36 +26,47 @@ import socket
 import time
 
 import cocotb
-from cocotb import simulator
-from cocotb.triggers import GPITrigger, Timer
-from cocotb.utils import get_sim_steps, get_sim_time
+from cocotb.triggers import Timer
+from cocotb.utils import get_sim_time
 
-from tb.cosim.rtl_engine import END, END_INFO, FROM_SIM, OUTPUTS, TO_SIM, VIEW, VIEW_LEN, recv_exact
+from tb.cosim import gpi
+from tb.cosim.link import END, END_INFO, FROM_SIM, OUTPUTS, PROBE, TO_SIM, VIEW, VIEW_LEN, recv_exact
+from tb.cosim.waves import PLANT_PORTS
 
-#: cocotb's write action for a plain (inertial) deposit, as ``handle.value = v`` uses it
-_DEPOSIT = 0
-
-#: the input ports in the order of rtl_engine.TO_SIM (after its "ended" flag)
+#: the input ports in the order of link.TO_SIM (after its "ended" flag)
 _INPUT_PORTS = ("lcount_i", "rcount_i", *(f"echo{i}_ticks_i" for i in range(8)), "key_i", "sw_i", "di_i")
-#: the output ports read at the end of every step (rtl_engine.FROM_SIM after its kind;
+#: the output ports read at the end of every step (link.FROM_SIM after its kind;
 #: the two PWMs as duty and direction, turned into signed drives)
 _OUTPUT_PORTS = ("lvelcmd_o", "rvelcmd_o", "lpwm_duty_o", "lpwm_dir_o", "rpwm_duty_o", "rpwm_dir_o",
                  "lvel_o", "rvel_o", "sonaren_o", "sonar_sel_o", "sonar_phase_o", "sonar_active_o",
                  "sonar_pings_o")
 
 
-class _Inputs:
-    """The board's input ports, each written only when its value changes."""
+def _public_reader(handle):
+    from cocotb.handle import LogicObject
+    if isinstance(handle, LogicObject):
+        return lambda: int(handle.value)
+    return lambda: handle.value.to_unsigned()
 
-    def __init__(self, dut) -> None:
-        self.handles = [getattr(dut, n)._handle for n in _INPUT_PORTS]
-        self.last: list[int | None] = [None] * len(_INPUT_PORTS)
+
+def _public_writer(handle):
+    def write(v: int) -> None:
+        handle.value = v
+    return write
+
+
+class _Writes:
+    """Ports written each only when its value changes."""
+
+    def __init__(self, dut, names, writer) -> None:
+        self.writers = [writer(getattr(dut, n)) for n in names]
+        self.last: list[int | None] = [None] * len(names)
 
     def apply(self, values) -> None:
         last = self.last
         for i, v in enumerate(values):
             if last[i] != v:
-                self.handles[i].set_signal_val_int(_DEPOSIT, v)
+                self.writers[i](v)
                 last[i] = v
 
 
@@ -66,13 +74,13 @@ class _View:
     """read_view(dut) when the display changed since the last call, else None
     (board_sim counts the changes of its display ports in view_changes_o)."""
 
-    def __init__(self, dut) -> None:
+    def __init__(self, dut, reader) -> None:
         from tb.models.board_view import read_view
 
         self.dut = dut
         self.read_view = read_view
-        self.changes = dut.view_changes_o._handle.get_signal_val_binstr
-        self.last: str | None = None
+        self.changes = reader(dut.view_changes_o)
+        self.last: int | None = None
 
     def changed(self) -> dict | None:
         n = self.changes()
@@ -80,43 +88,6 @@ class _View:
             return None
         self.last = n
         return self.read_view(self.dut)
-
-
-class _PlantSteps(GPITrigger):
-    """Fires when ``step()`` returns False: until then it is called every
-    ``step_ns`` of simulated time from a raw GPI timed callback, outside the
-    scheduler (as cocotb's own Timer registers its callback). An exception in
-    ``step()`` ends the steps and is raised by :meth:`result`."""
-
-    def __init__(self, step_ns: int, step) -> None:
-        super().__init__()
-        self._sim_steps = get_sim_steps(step_ns, "ns")
-        self._step_fn = step
-        self.error: BaseException | None = None
-
-    def _prime(self) -> None:
-        self._cbhdl = simulator.register_timed_callback(self._sim_steps, self._tick)
-
-    def _tick(self) -> None:
-        try:
-            more = self._step_fn()
-        except BaseException as e:      # raised in the coroutine by result()
-            self.error = e
-            more = False
-        if more:
-            self._cbhdl = simulator.register_timed_callback(self._sim_steps, self._tick)
-        else:
-            self._cbhdl = None
-            self._react()
-
-    def _unprime(self) -> None:
-        if self._cbhdl is not None:
-            self._cbhdl.deregister()
-            self._cbhdl = None
-
-    def result(self) -> None:
-        if self.error is not None:
-            raise self.error
 
 
 @cocotb.test()
@@ -132,28 +103,38 @@ async def cosim(dut):
 async def _cosim(dut):
     cfg = json.loads(os.environ["SCOMP_COSIM"])
     step_ns, view_every = int(cfg["step_ns"]), int(cfg["view_every"])
+    public = os.environ.get("SCOMP_COSIM_PUBLIC") == "1"      # measuring the public route
+    reader, writer = (_public_reader, _public_writer) if public else (gpi.reader, gpi.writer)
+    probe = _Writes(dut, PLANT_PORTS, writer) if cfg.get("probe") else None
     link = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     link.connect(cfg["link"])
     with link:
-        inputs = _Inputs(dut)
-        view = _View(dut)
+        inputs = _Writes(dut, _INPUT_PORTS, writer)
+        view = _View(dut, reader)
         (lvelcmd, rvelcmd, lduty, ldir, rduty, rdir, lvel, rvel, sonaren, sel, phase, active,
-         pings) = (getattr(dut, n)._handle.get_signal_val_binstr for n in _OUTPUT_PORTS)
+         pings) = (reader(getattr(dut, n)) for n in _OUTPUT_PORTS)
         send, to_sim, from_sim = link.sendall, TO_SIM, FROM_SIM
+        n_in = to_sim.size + (PROBE.size if probe else 0)
+
+        def receive() -> tuple:
+            """The next inputs message (the probe's values go to their ports here)."""
+            data = recv_exact(link, n_in)
+            if probe is not None:
+                probe.apply(PROBE.unpack_from(data, to_sim.size))
+            return to_sim.unpack_from(data)
+
         wall0 = time.perf_counter()
-        msg = to_sim.unpack(recv_exact(link, to_sim.size))
+        msg = receive()
         inputs.apply(msg[1:])
         state = {"step": 0, "wall": 0.0, "sim_ns": 0.0}
 
         def step() -> bool:
             """The end of a plant step: outputs to the session, the next inputs on the board."""
             n = state["step"]
-            # raw words (BoardOutputs takes them; int() refuses a metavalue, as to_signed() did)
-            ld, rd = int(lduty(), 2), int(rduty(), 2)
-            outputs = (int(lvelcmd(), 2), int(rvelcmd(), 2),
-                       -ld if ldir() == "1" else ld, -rd if rdir() == "1" else rd,
-                       int(lvel(), 2), int(rvel(), 2), int(sonaren(), 2), int(sel(), 2),
-                       int(phase(), 2), 1 if active() == "1" else 0, int(pings(), 2))
+            # raw words (BoardOutputs takes them; a metavalue raises ValueError)
+            ld, rd = lduty(), rduty()
+            outputs = (lvelcmd(), rvelcmd(), -ld if ldir() else ld, -rd if rdir() else rd,
+                       lvel(), rvel(), sonaren(), sel(), phase(), active(), pings())
             shown = view.changed() if n % view_every == 0 else None
             if shown is None:
                 send(from_sim.pack(OUTPUTS, *outputs))
@@ -161,7 +142,7 @@ async def _cosim(dut):
                 data = json.dumps(shown).encode()
                 send(from_sim.pack(VIEW, *outputs) + VIEW_LEN.pack(len(data)) + data)
             state["step"] = n + 1
-            msg = to_sim.unpack(recv_exact(link, to_sim.size))    # sent while GHDL ran this step
+            msg = receive()                                        # sent while GHDL ran this step
             if msg[0]:                                             # the run ended with this step
                 state["wall"] = time.perf_counter() - wall0
                 state["sim_ns"] = get_sim_time("ns")
@@ -169,7 +150,14 @@ async def _cosim(dut):
             inputs.apply(msg[1:])
             return True
 
-        steps = _PlantSteps(step_ns, step)
-        await steps
-        steps.result()
+        if public:
+            timer = Timer(step_ns, unit="ns")
+            while True:
+                await timer
+                if not step():
+                    break
+        else:
+            steps = gpi.PlantSteps(step_ns, step)
+            await steps
+            steps.result()
         send(from_sim.pack(END, *([0] * (len(_OUTPUT_PORTS) - 2))) + END_INFO.pack(state["sim_ns"], state["wall"]))

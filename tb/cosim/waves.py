@@ -1,267 +1,199 @@
-"""The plant's VCD dump and a GTKWave save file for it.
+"""Waves: what GHDL dumps, in which format, and the GTKWave save file that opens it.
 
-``plant.vcd`` holds the pose, the wheel speeds, the eight sonar readings and
-the firmware's commands as VCD ``real`` signals (scope ``plant``), with the
-time base of the RTL: GHDL's VCD is in femtoseconds, and so is this one, so
-both line up in simulated (= physical) seconds.
+One list, :data:`WAVE_GROUPS`, names every dumped signal: it makes GHDL's
+``--read-wave-opt`` file (:func:`write_wave_opt`; GHDL dumps only those) and
+the groups of the save file (:func:`write_gtkw`). The plant's state (pose,
+wheel speeds, sonar readings, scoring) is in the same dump: the ``plant_*_i``
+ports of ``tb/hdl/board_sim.vhd`` (integers in mm, mm/s, 0.01 degree), which the
+co-simulation writes at each plant step boundary together with the board's
+inputs (:data:`PLANT_PORTS`, :mod:`tb.cosim.link`), so board and robot share
+GHDL's time base and no merge step exists.
 
-GTKWave opens one dump file per save file.  When the RTL engine also left an
-``rtl.vcd`` beside it, :func:`finalize_waves` merges the two by time into
-``cosim.vcd`` (the plant's signals under their own scope, its identifiers
-renamed where they clash) and ``waves.gtkw`` opens that; otherwise it opens
-``plant.vcd``.
+Format: FST by default (GHDL ``--fst=FILE``; GTKWave's compressed format),
+VCD on request (``--vcd=FILE``). The VCD is compacted after the run
+(:func:`compact_vcd`). Sizes and costs measured on the demo: docs/waves.md.
 """
 from __future__ import annotations
 
-import heapq
-import itertools
-import os
+import math
 import re
 from pathlib import Path
-from typing import IO, Iterator, Sequence
 
-from tb.cosim.outputs import atomic_write
+from scomp.errors import UserError
+from scomp.fileio import AtomicFile
 
-FS_PER_NS = 1_000_000
-_ID_CHARS = [chr(c) for c in range(33, 127)]
+#: the dump formats; the first is the default
+FORMATS = ("fst", "vcd")
+TOP = "board_sim"
 
-# GTKWave trace flags (gtkwave analyzer.h): TR_RJUSTIFY 0x20, TR_BLANK 0x200,
-# TR_ANALOG_STEP 0x8000, TR_REAL 0x40000, TR_GRP_BEGIN 0x800000, TR_GRP_END 0x1000000
-_FLAG_HEX = "@22"
-_FLAG_ANALOG = "@48020"
-_FLAG_REAL = "@40020"
-_GROUP_BEGIN = "@800200"
-_GROUP_END = "@1000200"
+#: the plant's probe ports of board_sim (integers: GHDL 2.0's VPI shows no real
+#: signals), in the order of tb.cosim.link.PROBE
+PLANT_PORTS = ("plant_x_mm_i", "plant_y_mm_i", "plant_heading_cdeg_i", "plant_vl_mm_s_i", "plant_vr_mm_s_i",
+               *(f"plant_dist{i}_mm_i" for i in range(8)), "plant_section_i", "plant_side_mm_i")
 
-
-def _ids() -> Iterator[str]:
-    for n in itertools.count(1):
-        for t in itertools.product(_ID_CHARS, repeat=n):
-            yield "".join(t)
-
-
-class PlantVcd:
-    """Streams value changes to ``<path>.tmp``; :meth:`close` renames it into place."""
-
-    def __init__(self, path: Path, signals: Sequence[tuple[str, str, int]], *,
-                 scope: str = "plant", comment: str = "") -> None:
-        """``signals``: ``(name, kind, width)`` with kind ``"real"`` or ``"wire"``."""
-        self.path = Path(path)
-        self.tmp = self.path.with_name(f".{self.path.name}.tmp")
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self.f: IO[str] = open(self.tmp, "w", encoding="ascii")
-        gen = _ids()
-        self.signals = [(n, k, w, next(gen)) for n, k, w in signals]
-        self.last: list[object] = [None] * len(self.signals)
-        self.f.write(f"$date\n  (co-simulation plant)\n$end\n$comment\n  {comment}\n$end\n"
-                     "$timescale 1 fs $end\n")
-        self.f.write(f"$scope module {scope} $end\n")
-        for n, k, w, i in self.signals:
-            if k == "real":
-                self.f.write(f"$var real 64 {i} {n} $end\n")
-            else:
-                rng = f" [{w - 1}:0]" if w > 1 else ""
-                self.f.write(f"$var wire {w} {i} {n}{rng} $end\n")
-        self.f.write("$upscope $end\n$enddefinitions $end\n")
-        self.t_last = -1
-
-    def sample(self, t_ns: int, values: Sequence[object]) -> None:
-        out = []
-        for j, ((n, k, w, i), v) in enumerate(zip(self.signals, values)):
-            if v == self.last[j]:
-                continue
-            self.last[j] = v
-            if k == "real":
-                out.append(f"r{float(v):.10g} {i}\n")
-            elif w == 1:
-                out.append(f"{int(v) & 1}{i}\n")
-            else:
-                out.append(f"b{int(v) & ((1 << w) - 1):b} {i}\n")
-        if out:
-            t = t_ns * FS_PER_NS
-            if t != self.t_last:
-                self.f.write(f"#{t}\n")
-                self.t_last = t
-            self.f.write("".join(out))
-
-    def close(self, t_end_ns: int | None = None) -> None:
-        if self.f.closed:
-            return
-        if t_end_ns is not None and t_end_ns * FS_PER_NS > self.t_last:
-            self.f.write(f"#{t_end_ns * FS_PER_NS}\n")
-        self.f.close()
-        os.replace(self.tmp, self.path)
-
-    def discard(self) -> None:
-        if not self.f.closed:
-            self.f.close()
-        try:
-            os.unlink(self.tmp)
-        except OSError:
-            pass
-
-
-# --------------------------------------------------------------- VCD merge
-_TS_UNITS = {"s": 10**15, "ms": 10**12, "us": 10**9, "ns": 10**6, "ps": 10**3, "fs": 1}
-
-
-def _read_header(f: IO[str]) -> tuple[list[str], str]:
-    """Lines up to and including ``$enddefinitions $end``, and the whole header text."""
-    lines = []
-    for line in f:
-        lines.append(line)
-        if "$enddefinitions" in line:
-            break
-    return lines, "".join(lines)
-
-
-def _timescale_fs(header: str) -> int:
-    m = re.search(r"\$timescale\s+(\d+)\s*(s|ms|us|ns|ps|fs)\s+\$end", header)
-    if not m:
-        return 1
-    return int(m.group(1)) * _TS_UNITS[m.group(2)]
-
-
-def _vars(header: str) -> list[tuple[list[str], str, str, int, str]]:
-    """``(scope path, id, name, width, type)`` of every ``$var`` in a header."""
-    out, scope = [], []
-    for tok in re.finditer(r"\$(scope|upscope|var)\b(.*?)\$end", header, re.S):
-        kind, body = tok.group(1), tok.group(2).split()
-        if kind == "scope":
-            scope.append(body[1] if len(body) > 1 else "?")
-        elif kind == "upscope":
-            if scope:
-                scope.pop()
-        else:
-            typ, width, ident, name = body[0], int(body[1]), body[2], body[3]
-            if len(body) > 4 and body[4].startswith("["):
-                name += body[4]
-            out.append((list(scope), ident, name, width, typ))
-    return out
-
-
-def _blocks(f: IO[str], scale: int, rename: dict[str, str] | None) -> Iterator[tuple[int, str]]:
-    """``(time_fs, text)`` for each timestamp block of a VCD body."""
-    t, buf = 0, []
-    for line in f:
-        if line.startswith("#"):
-            if buf:
-                yield t, "".join(buf)
-                buf = []
-            t = int(line[1:]) * scale
-            continue
-        if rename and line.strip() and not line.startswith("$"):
-            s = line.rstrip("\n")
-            if s[0] in "rbRB":
-                val, _, ident = s.partition(" ")
-                s = f"{val} {rename.get(ident, ident)}"
-            else:
-                s = s[0] + rename.get(s[1:], s[1:])
-            line = s + "\n"
-        buf.append(line)
-    if buf:
-        yield t, "".join(buf)
-
-
-def merge_vcd(rtl: Path, plant: Path, out: Path) -> list[tuple[list[str], str, int, str]]:
-    """Merge two VCDs by time into ``out`` (in fs).  Returns the merged file's
-    variables ``(scope, name, width, type)`` for the save file."""
-    tmp = out.with_name(f".{out.name}.tmp")
-    with open(rtl, encoding="ascii", errors="replace") as fr, \
-            open(plant, encoding="ascii", errors="replace") as fp, \
-            open(tmp, "w", encoding="ascii") as fo:
-        hr_lines, hr = _read_header(fr)
-        hp_lines, hp = _read_header(fp)
-        r_vars, p_vars = _vars(hr), _vars(hp)
-        used = {v[1] for v in r_vars}
-        gen = (i for i in _ids() if i not in used)
-        rename = {v[1]: next(gen) for v in p_vars}
-        r_scale, p_scale = _timescale_fs(hr), _timescale_fs(hp)
-        # header: the RTL's, timescale forced to fs, the plant's scope appended
-        head = re.sub(r"\$timescale.*?\$end", "$timescale 1 fs $end", hr, count=1, flags=re.S)
-        head = head.replace("$enddefinitions", "", 1).rsplit("$end", 1)[0]
-        fo.write(head.rstrip() + "\n")
-        fo.write("$scope module plant $end\n")
-        for _, ident, name, width, typ in p_vars:
-            fo.write(f"$var {typ} {width} {rename[ident]} {name} $end\n")
-        fo.write("$upscope $end\n$enddefinitions $end\n")
-        last = None
-        for t, text in heapq.merge(_blocks(fr, r_scale, None), _blocks(fp, p_scale, rename),
-                                   key=lambda b: b[0]):
-            if t != last:
-                fo.write(f"#{t}\n")
-                last = t
-            fo.write(text)
-    os.replace(tmp, out)
-    return [(s, n, w, ty) for s, _, n, w, ty in r_vars] + [(["plant"], n, w, ty) for _, _, n, w, ty in p_vars]
-
-
-# --------------------------------------------------------------- save file
-PLANT_GROUPS = (
-    ("Robot pose", ("x_cm", "y_cm", "heading_deg")),
-    ("Wheels (velocity units of 640 counts/s; drives of 4096)",
-     ("vl_640cps", "vr_640cps", "lvelcmd_u", "rvelcmd_u", "lpwm_drive", "rpwm_drive")),
-    ("Sonar (the board's DISTi in mm, 65535 = no echo)", tuple(f"dist{i}_mm" for i in range(8)) + ("sonaren",)),
-    ("Scoring", ("section", "side_cm")),
+#: (group title, signals, the dumps that hold the group: "sim" the co-simulation, "run"
+#: ``scomp run``): paths below board_sim ("board/io_addr" is inside the instance). The
+#: clock is in no dump (two changes a cycle); SCOMP's state and FETCH change every clock,
+#: most of a co-simulation's VCD (measured: docs/waves.md), so only ``scomp run`` has them.
+WAVE_GROUPS: tuple[tuple[str, tuple[str, ...], frozenset[str]], ...] = (
+    ("Robot (the plant)", PLANT_PORTS, frozenset({"sim"})),
+    ("CPU", ("rstn_o", "pc_o", "ac_o", "ir_o", "halt_o"), frozenset({"sim", "run"})),
+    ("CPU, clock by clock", ("fetch_o", "board/cpu/state_pos"), frozenset({"run"})),
+    ("IO bus", ("board/io_addr", "board/io_data_out", "board/io_data_in", "board/live_bus",
+                "board/io_cycle", "board/io_write"), frozenset({"sim", "run"})),
+    ("Wheels", ("lvelcmd_o", "rvelcmd_o", "lvel_o", "rvel_o", "lpwm_duty_o", "lpwm_dir_o",
+                "rpwm_duty_o", "rpwm_dir_o", "lcount_i", "rcount_i"), frozenset({"sim", "run"})),
+    ("Sonar", ("sonaren_o", "sonar_sel_o", "sonar_init_o", "sonar_phase_o", "sonar_active_o",
+               "sonar_pings_o", *(f"echo{i}_ticks_i" for i in range(8))), frozenset({"sim", "run"})),
+    ("Board", ("key_i", "sw_i", "di_i", "ledr_o", "ledg_o", *(f"hex{i}_o" for i in range(8)),
+               "lcd_on_o", "lcd_rs_o", "lcd_rw_o", "lcd_en_o", "lcd_data_o", "lcd_line1_o", "lcd_line2_o",
+               "cycles_o", "instructions_o"), frozenset({"sim", "run"})),
 )
-# RTL signals worth a first look, matched by name (case-insensitive) in the dump
-RTL_GROUPS = (
-    ("CPU", ("pc_o", "ac_o", "ir_o", "io_addr_o", "io_cycle_o", "io_write_o", "halt_o")),
-    ("Robot IO", ("lvelcmd_o", "rvelcmd_o", "lvel_o", "rvel_o", "lpwm_duty_o", "lpwm_dir_o",
-                  "rpwm_duty_o", "rpwm_dir_o", "lcount_i", "rcount_i")),
-    ("Sonar", ("sonaren_o", "sonar_sel_o", "sonar_phase_o", "sonar_active_o", "sonar_pings_o",
-               *(f"echo{i}_ticks_i" for i in range(8)))),
-    ("Board", ("key_i", "sw_i", "ledr_o", "ledg_o")),
-)
+USES = ("sim", "run")
+#: single-bit signals (drawn as a line, not a bus)
+_BITS = frozenset(("rstn_o", "fetch_o", "halt_o", "board/live_bus", "board/io_cycle", "board/io_write",
+                   "lpwm_dir_o", "rpwm_dir_o", "sonar_init_o", "sonar_active_o",
+                   "lcd_on_o", "lcd_rs_o", "lcd_rw_o", "lcd_en_o"))
+#: bus widths (GTKWave names a vector trace with its range)
+_WIDTHS = {"pc_o": 10, "ac_o": 16, "ir_o": 16, "board/io_addr": 8, "board/io_data_out": 16,
+           "board/io_data_in": 16, "lvelcmd_o": 16, "rvelcmd_o": 16, "lvel_o": 16, "rvel_o": 16,
+           "lpwm_duty_o": 12, "rpwm_duty_o": 12, "lcount_i": 32, "rcount_i": 32, "sonaren_o": 8,
+           "sonar_sel_o": 3, "sonar_phase_o": 9, "sonar_pings_o": 16, "key_i": 4, "sw_i": 18, "di_i": 11,
+           "ledr_o": 18, "ledg_o": 9, "lcd_data_o": 8, "lcd_line1_o": 128, "lcd_line2_o": 128,
+           "cycles_o": 32, "instructions_o": 32,
+           **{f"echo{i}_ticks_i": 16 for i in range(8)}, **{f"hex{i}_o": 7 for i in range(8)}}
 
 
-def _trace_name(scope: list[str], name: str) -> str:
-    return ".".join(scope + [name])
-
-
-def write_gtkw(path: Path, dumpfile: str, plant_scope: list[str],
-               rtl_vars: list[tuple[list[str], str, int, str]] | None = None) -> None:
-    lines = ["[*]", "[*] co-simulation waves: the plant (and the RTL when merged)", "[*]",
-             f'[dumpfile] "{dumpfile}"', "[timestart] 0", "[size] 1400 900", "[pos] -1 -1",
-             "[sst_width] 260", "[signals_width] 240", "[sst_expanded] 1"]
-    for title, names in PLANT_GROUPS:
-        lines += [_GROUP_BEGIN, f"-{title}"]
-        for n in names:
-            flag = _FLAG_HEX if n == "sonaren" else _FLAG_ANALOG
-            lines += [flag, _trace_name(plant_scope, n + ("[7:0]" if n == "sonaren" else ""))]
-        lines += [_GROUP_END, f"-{title}"]
-    if rtl_vars:
-        for title, wanted in RTL_GROUPS:
-            picks = []
-            for w in wanted:
-                # the shallowest match: the top-level port of the board
-                cands = [v for v in rtl_vars if v[0] != ["plant"]
-                         and re.sub(r"\[.*\]$", "", v[1]).lower() == w]
-                if cands:
-                    picks.append(min(cands, key=lambda v: len(v[0])))
-            if not picks:
-                continue
-            lines += [_GROUP_BEGIN, f"-RTL {title}"]
-            for scope, name, width, typ in picks:
-                lines += ["@28" if width == 1 else _FLAG_HEX, _trace_name(scope, name)]
-            lines += [_GROUP_END, f"-RTL {title}"]
-    lines += ["[pattern_trace] 1", "[pattern_trace] 0", ""]
-    atomic_write(path, "\n".join(lines))
-
-
-def finalize_waves(out_dir: Path, *, since: float = 0.0, merge_rtl: bool = True) -> Path | None:
-    """Write ``waves.gtkw`` for what is in ``out_dir``: the merged ``cosim.vcd``
-    when an ``rtl.vcd`` newer than ``since`` (a time.time()) sits beside
-    ``plant.vcd``, else ``plant.vcd`` alone.  Returns the dump it opens."""
-    out_dir = Path(out_dir)
-    plant = out_dir / "plant.vcd"
-    rtl = out_dir / "rtl.vcd"
-    if not plant.is_file():
+def wave_format(value: str | bool | None) -> str | None:
+    """The dump format for a ``--waves`` value: None (no waves), True/"fst" or "vcd"."""
+    if value is None or value is False:
         return None
-    if merge_rtl and rtl.is_file() and rtl.stat().st_mtime >= since and rtl.stat().st_size > 0:
-        merged = out_dir / "cosim.vcd"
-        vars_ = merge_vcd(rtl, plant, merged)
-        write_gtkw(out_dir / "waves.gtkw", merged.name, ["plant"], vars_)
-        return merged
-    write_gtkw(out_dir / "waves.gtkw", plant.name, ["plant"])
-    return plant
+    if value is True or value == "":
+        return FORMATS[0]
+    v = str(value).lower()
+    if v in ("1", "yes", "true"):
+        return FORMATS[0]
+    if v not in FORMATS:
+        raise UserError(f"--waves {value}: the format is one of {', '.join(FORMATS)} (default {FORMATS[0]})")
+    return v
+
+
+def format_of(path: Path | str) -> str:
+    """The format of a dump file named ``path``: its suffix, ``.fst`` or ``.vcd``
+    (tb.simulators.ghdl.run picks GHDL's ``--fst``/``--vcd`` by the same rule)."""
+    suffix = Path(path).suffix
+    if suffix[1:] not in FORMATS:
+        raise UserError(f"--waves {path}: name the dump .fst (GTKWave's compressed format) or .vcd")
+    return suffix[1:]
+
+
+def groups(use: str) -> list[tuple[str, tuple[str, ...]]]:
+    """The groups of :data:`WAVE_GROUPS` in the dump ``use`` ("sim" or "run")."""
+    if use not in USES:
+        raise ValueError(use)
+    return [(title, sigs) for title, sigs, uses in WAVE_GROUPS if use in uses]
+
+
+def wave_signals(use: str) -> list[str]:
+    """Every signal of the dump ``use``, as a path below board_sim."""
+    return [s for _, sigs in groups(use) for s in sigs]
+
+
+def write_wave_opt(path: Path, use: str) -> None:
+    """GHDL's ``--read-wave-opt`` file: one full path a line (GHDL expands no wildcards in names)."""
+    with AtomicFile(path) as f:
+        f.write("$ version 1.1\n" + "".join(f"/{TOP}/{s}\n" for s in wave_signals(use)))
+
+
+def _trace_name(sig: str) -> str:
+    name = f"{TOP}.{sig.replace('/', '.')}"
+    w = _WIDTHS.get(sig)
+    return f"{name}[{w - 1}:0]" if w else name
+
+
+def gtkw_zoom(run_fs: int, width_px: int) -> float:
+    """GTKWave's zoom to show ``run_fs`` femtoseconds in ``width_px`` pixels: it draws
+    2**-zoom time units (fs, GHDL's) a pixel (``zoombase`` 2, its default)."""
+    return -math.log2(max(run_fs, 1) / max(width_px, 1))
+
+
+def write_gtkw(path: Path, dump: Path, run_fs: int, use: str) -> None:
+    """A GTKWave save file for ``dump`` (named relative to the save file) that opens
+    on the whole run (``run_fs``), grouped as :data:`WAVE_GROUPS`, the plant's
+    signals as analog steps."""
+    from vcd.gtkw import GTKWFlag, GTKWSave
+
+    size, signals_w, sst_w = (1400, 900), 260, 220
+    with AtomicFile(path) as f:
+        g = GTKWSave(f)
+        g.comment("co-simulation waves: the board and the plant in one dump (tb/cosim/waves.py)")
+        g.dumpfile(str(Path(dump).name), abspath=False)
+        g.timestart(0)
+        g.size(*size)
+        g.pos(-1, -1)
+        # the wave area is the window less the signal tree and the names, less margins
+        g.zoom_markers(gtkw_zoom(run_fs, size[0] - signals_w - sst_w - 40))
+        g.sst_expanded(True)
+        g.signals_width(signals_w)
+        g.treeopen(TOP)
+        for title, sigs in groups(use):
+            with g.group(title):
+                for s in sigs:
+                    _trace(g, s, GTKWFlag)
+
+
+def _trace(g, sig: str, flag) -> None:
+    if sig.startswith("plant_"):
+        g.trace(_trace_name(sig), datafmt="dec", extraflags=flag.analog_step)
+    elif sig in _BITS:
+        g.trace(_trace_name(sig), datafmt="bin")
+    elif sig == "board/cpu/state_pos":
+        g.trace(_trace_name(sig), datafmt="dec")
+    else:
+        g.trace(_trace_name(sig), datafmt="hex")
+
+
+_EMPTY_TIME = re.compile(rb"#[0-9]+\n(?=#)")
+
+
+def compact_vcd(path: Path, chunk: int = 1 << 23) -> None:
+    """Drop the time stamps GHDL writes for time steps in which no dumped signal
+    changed (one at every clock edge: half the file at 100 kHz, the clock not
+    being dumped). Rewrites ``path`` in place (atomically)."""
+    with open(path, "rb") as src, AtomicFile(path, "wb") as dst:
+        carry = b""
+        while True:
+            block = src.read(chunk)
+            data = carry + block
+            if not block:
+                dst.write(data)                       # the last time stamp stays: the dump's end
+                break
+            cut = data.rfind(b"\n#")                  # the last time stamp waits for what follows it
+            if cut < 0:
+                carry = data
+                continue
+            dst.write(_EMPTY_TIME.sub(b"", data[:cut + 2])[:-1])
+            carry = data[cut + 1:]
+
+
+def finish_dump(dump: Path) -> None:
+    """After GHDL has exited: compact a VCD (an FST needs nothing)."""
+    if Path(dump).suffix == ".vcd" and Path(dump).exists():
+        compact_vcd(dump)
+
+
+def fst_header(path: Path) -> dict[str, int]:
+    """The header block of an FST dump (GTKWave's fstapi layout; GHDL wraps the whole
+    file in a zlib "ZWRAPPER" block): start and end time, timescale (10**x s), the
+    number of scopes, of hierarchy variables and of distinct signals."""
+    import struct
+    import zlib
+
+    data = Path(path).read_bytes()
+    if data[:1] == b"\xfe":                                   # FST_BL_ZWRAPPER: the file, compressed
+        data = zlib.decompress(data[17:], 15 + 32)
+    if data[:1] != b"\x00":                                   # FST_BL_HDR comes first
+        raise ValueError(f"{path}: not an FST file")
+    start, end, _endian, _mem, scopes, hier_vars, vars_, _blocks = struct.unpack(">QQdQQQQQ", data[9:73])
+    return {"start": start, "end": end, "timescale": struct.unpack("b", data[73:74])[0],
+            "scopes": scopes, "hier_vars": hier_vars, "vars": vars_}

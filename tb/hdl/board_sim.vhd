@@ -1,5 +1,5 @@
 -- Simulation wrapper of the DE2 board (de2_top): a clock generated in VHDL (period
--- 1 sec / CLK_HZ), the HD44780 model, the sonar echo model, the run counters; plain ports only.
+-- 1 sec / CLK_HZ), the HD44780 model, the sonar echo model, the run counters, the plant's probes.
 library ieee;
 use ieee.std_logic_1164.all;
 use ieee.numeric_std.all;
@@ -81,7 +81,26 @@ entity board_sim is
     stop_en_i        : in  std_logic := '0';                -- '1': stop the clock at ...
     stop_cycles_i    : in  std_logic_vector(31 downto 0) := (others => '0');  -- ... the first FETCH at or past this cycle
     stopped_o        : out std_logic;                       -- the clock is stopped there
-    done_o           : out std_logic                        -- stopped_o, or halt_o half a clock later (counters published)
+    done_o           : out std_logic;                       -- stopped_o, or halt_o half a clock later (counters published)
+    -- the plant's state, for the waves only (nothing reads them): the co-simulation writes
+    -- them at each plant step boundary with the step's inputs when it dumps waves, so one
+    -- dump holds the board and the robot on one time base (tb/cosim/waves.py lists them).
+    -- Integers: GHDL 2.0's VPI shows no real signals.
+    plant_x_mm_i         : in  integer := 0;      -- the robot's pose (course frame)
+    plant_y_mm_i         : in  integer := 0;
+    plant_heading_cdeg_i : in  integer := 0;      -- hundredths of a degree, -17999 .. 18000
+    plant_vl_mm_s_i      : in  integer := 0;      -- the wheels' forward speeds
+    plant_vr_mm_s_i      : in  integer := 0;
+    plant_dist0_mm_i     : in  integer := 65535;  -- the last ping of sonar i as the board reads it
+    plant_dist1_mm_i     : in  integer := 65535;  -- (DISTi in mm; 65535 = no echo)
+    plant_dist2_mm_i     : in  integer := 65535;
+    plant_dist3_mm_i     : in  integer := 65535;
+    plant_dist4_mm_i     : in  integer := 65535;
+    plant_dist5_mm_i     : in  integer := 65535;
+    plant_dist6_mm_i     : in  integer := 65535;
+    plant_dist7_mm_i     : in  integer := 65535;
+    plant_section_i      : in  integer := 0;      -- scoring: the section being driven (0 = the first)
+    plant_side_mm_i      : in  integer := 0       -- scoring: the side sensor's distance to the followed wall
   );
 end entity board_sim;
 

@@ -158,7 +158,7 @@ def run(
 
     Returns the results XML. Under pytest a failing cocotb test fails the
     pytest test (the runner raises). ``stop_time`` (e.g. ``"10ms"``) is a
-    backstop so a hung bench ends; ``vcd`` dumps the waveforms there, limited
+    backstop so a hung bench ends; ``vcd`` dumps the waveforms there (FST when it ends in .fst), limited
     to the signals listed in ``wave_opt`` when given. ``log_file`` takes the
     simulator's whole output instead of the terminal.
     """
@@ -170,7 +170,7 @@ def run(
     if stop_time:
         plusargs.append(f"--stop-time={stop_time}")
     if vcd is not None:
-        plusargs.append(f"--vcd={Path(vcd).resolve()}")
+        plusargs.append(f"--{'fst' if Path(vcd).suffix == '.fst' else 'vcd'}={Path(vcd).resolve()}")   # FST by name
     if wave_opt is not None:
         plusargs.append(f"--read-wave-opt={Path(wave_opt).resolve()}")
     # defaults (the caller's environment may override them), then the bench's own variables

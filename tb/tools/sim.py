@@ -6,7 +6,7 @@ robot file, before anything runs; assembles the firmware (default
 the course (or the one named) with the chosen engine; prints a results table
 in the shape of the seed's Table 1 and leaves each run's files in
 ``<out>/<course>/<run>/`` (result.json, trajectory.csv, path.png, board.log,
-and with ``--waves`` plant.vcd, rtl.vcd, waves.gtkw).
+and with ``--waves`` rtl.fst (or rtl.vcd) and waves.gtkw).
 """
 from __future__ import annotations
 
@@ -197,9 +197,6 @@ def cli_sim(args) -> int:
                 else:
                     from tb.cosim.rtl_engine import run_session_rtl
                     result = run_session_rtl(session, mif_path, profile=board)
-                    if args.waves:
-                        from tb.cosim.waves import finalize_waves
-                        finalize_waves(out_dir, since=session.t_wall0)
             except (KeyboardInterrupt, Terminated):
                 try:
                     if session is not None:

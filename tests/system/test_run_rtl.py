@@ -114,16 +114,34 @@ def test_halt_counts_the_final_jump_and_switches():
     assert rtl["board"]["hex"] == "00000000"
 
 
-def test_waves(tmp_path):
+@pytest.mark.parametrize("name", ["run.vcd", "run.fst"])
+def test_waves(tmp_path, name):
+    """scomp run's dump: the format by the name, the listed signals only (the CPU clock by
+    clock too), no plant; a save file beside it that names it."""
+    from test_waves import fst_header
+
     from tb.cosim.run_rtl import run_program
 
-    vcd = tmp_path / "run.vcd"
-    run_program(words("LOAD 2\nOUT 4\nHere: JUMP Here\n"), 1000, 100_000, waves=str(vcd))
-    text = vcd.read_text()
+    dump = tmp_path / name
+    run_program(words("LOAD 2\nOUT 4\nHere: JUMP Here\n"), 1000, 100_000, waves=str(dump))
+    gtkw = (tmp_path / (name + ".gtkw")).read_text()
+    assert f'[dumpfile] "{name}"' in gtkw and "board_sim.pc_o[9:0]" in gtkw and "plant_" not in gtkw
+    if name.endswith(".fst"):
+        assert fst_header(dump)["timescale"] == -15
+        return
+    text = dump.read_text()
     header = text[: text.index("$enddefinitions")]
-    for sig in ("pc_o", "io_cycle", "io_data_out", "live_bus", "hex0_o", "lcd_en_o", "lcd_line1_o"):
+    for sig in ("pc_o", "io_cycle", "io_data_out", "live_bus", "hex0_o", "lcd_en_o", "lcd_line1_o",
+                "fetch_o", "state_pos"):
         assert f" {sig} " in header or f" {sig}[" in header, f"{sig} missing from the VCD"
-    assert "lcd_line2_o" not in header       # only the listed signals
+    assert "plant_" not in header and "lcd_frames_o" not in header       # only the listed signals
+
+
+def test_waves_name_says_the_format(tmp_path):
+    from tb.cosim.run_rtl import run_program
+
+    with pytest.raises(UserError, match=r"\.fst .* or \.vcd"):
+        run_program([0], 10, 100_000, waves=str(tmp_path / "w.ghw"))
 
 
 def test_bad_arguments_are_user_errors():

@@ -13,7 +13,6 @@ from scomp.errors import UserError
 from tb.cosim.session import (DEFAULT_KEYS, RESET_OUTPUTS, BoardOutputs, ControllerBoard,
                            CosimSession, KeyPress, run_dir, run_session)
 from robot_model.sonar import board_mm
-from tb.cosim.waves import finalize_waves
 
 COURSE = """\
 name = "box"
@@ -232,50 +231,69 @@ def test_pickle_and_spec_round_trip(course, tmp_path):
     r3 = run_session(s3, constant(50, 50, mask=0x3C))
     for k in ("outcome", "sim_time_s", "sections", "end", "pings"):
         assert r1[k] == r3[k]
-    s.advance(RESET_OUTPUTS)
-    with pytest.raises(RuntimeError, match="before its first step"):
-        pickle.dumps(s)
+    assert s.waves == s3.waves == "fst"             # True: the default format
 
 
-def test_waves_vcd_and_gtkw(course, tmp_path):
-    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path, progress=False, waves=True)
-    run_session(s, constant(60, 60, mask=0x21))
-    vcd = (tmp_path / "plant.vcd").read_text()
-    assert "$timescale 1 fs $end" in vcd and "$var real 64" in vcd and " dist5_mm $end" in vcd
-    times = [int(l[1:]) for l in vcd.splitlines() if l.startswith("#")]
-    assert times == sorted(times) and times[-1] == s.step_index * 5_000_000 * 1_000_000
-    gtkw = (tmp_path / "waves.gtkw").read_text()
-    assert '[dumpfile] "plant.vcd"' in gtkw and "plant.dist5_mm" in gtkw and "plant.x_cm" in gtkw
+def test_waves_formats(course, tmp_path):
+    def waves(v):
+        return CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False, waves=v).waves
+    assert (waves(None), waves(False), waves(True), waves("fst"), waves("vcd")) == (None, None, "fst", "fst", "vcd")
+    with pytest.raises(UserError, match="fst, vcd"):
+        waves("ghw")
 
 
-def test_rtl_vcd_is_merged_when_present(course, tmp_path):
-    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path, progress=False, waves=True)
-    # a small stand-in for GHDL's dump: ns time base, an id that clashes with the plant's
-    (tmp_path / "rtl.vcd").write_text(
-        "$timescale 1 ns $end\n$scope module board_sim $end\n"
-        "$var reg 16 ! lvelcmd_o [15:0] $end\n$var reg 1 \" clk $end\n$upscope $end\n"
-        "$enddefinitions $end\n#0\nb0 !\n0\"\n#7000000\nb111100 !\n#9000001\n1\"\n")
-    run_session(s, constant(60, 60, mask=0x21))
-    assert finalize_waves(tmp_path, since=0.0).name == "cosim.vcd"   # (finish() merged already too)
-    merged = (tmp_path / "cosim.vcd").read_text()
-    head, body = merged.split("$enddefinitions $end\n")
-    assert "board_sim" in head and "$scope module plant $end" in head
-    ids = [l.split()[3] for l in head.splitlines() if l.startswith("$var")]
-    assert len(ids) == len(set(ids))                            # no clashes
-    times = [int(l[1:]) for l in body.splitlines() if l.startswith("#")]
-    assert times == sorted(times) and 7_000_000_000_000 in times and 9_000_001_000_000 in times
-    gtkw = (tmp_path / "waves.gtkw").read_text()
-    assert '[dumpfile] "cosim.vcd"' in gtkw and "board_sim.lvelcmd_o[15:0]" in gtkw
+def test_probe_values_follow_the_plant(course, tmp_path):
+    """The plant's values for board_sim's plant_*_i ports: one per port, in PROBE's layout,
+    the pose in mm and 0.01 degree, the sonars as the board reads them."""
+    from tb.cosim.link import PROBE
+    from tb.cosim.waves import PLANT_PORTS
+
+    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path, progress=False)
+    v0 = s.probe_values()
+    assert len(v0) == len(PLANT_PORTS) == len(PROBE.unpack(PROBE.pack(*v0)))
+    st = s.run.start
+    assert v0[:3] == (round(st.x_cm * 10), round(st.y_cm * 10), round(st.heading_deg * 100))
+    assert v0[5:13] == (0xFFFF,) * 8                             # no ping traced yet
+    ctl = ControllerBoard(s)
+    ctl.lvelcmd = ctl.rvelcmd = 40
+    ctl.sonaren = 0x21
+    for _ in range(400):
+        if not s.advance(ctl.step(s.inputs())):
+            break
+    v = s.probe_values()
+    assert v[0] != v0[0] and v[3] > 0 and v[4] > 0                # it drove forward
+    assert any(d != 0xFFFF for d in v[5:13])                      # and heard an echo
+    assert v[5:13] == tuple(s._echo_mm)
+    assert v[13] == s.scorer.current
 
 
-def test_rtl_engine_finish_does_not_merge_a_vcd_still_being_written(course, tmp_path):
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False, waves=True)
-    (tmp_path / "rtl.vcd").write_text("$timescale 1 fs $end\n$enddefinitions $end\n#0\n")
-    for _ in range(10):
-        s.advance(RESET_OUTPUTS)
-    s.finish(cycles=5000, wall_s=0.1, engine="rtl")
-    assert not (tmp_path / "cosim.vcd").exists()
-    assert '[dumpfile] "plant.vcd"' in (tmp_path / "waves.gtkw").read_text()
+def test_gpi_internals_canary():
+    """tb/cosim/gpi.py leans on cocotb internals (its docstring says why): fail loudly
+    here if cocotb changes them (cocotb is pinned to 2.1.x)."""
+    import inspect
+
+    import cocotb
+    from cocotb import simulator
+    from cocotb.handle import SimHandleBase
+    from cocotb.triggers import GPITrigger, Timer
+
+    from tb.cosim import gpi
+
+    assert cocotb.__version__.startswith("2.1."), cocotb.__version__
+    for name in gpi.TRIGGER_HOOKS:
+        assert callable(getattr(GPITrigger, name, None)), f"GPITrigger.{name} is gone"
+        assert list(inspect.signature(getattr(GPITrigger, name)).parameters) == ["self"], name
+    # cocotb's own Timer is still a GPITrigger primed with a raw timed callback
+    assert issubclass(Timer, GPITrigger)
+    assert "register_timed_callback" in inspect.getsource(Timer._prime)
+    assert callable(simulator.register_timed_callback)
+    assert callable(simulator.sim_callback.deregister)
+    for name in gpi.GPI_METHODS:
+        assert callable(getattr(simulator.sim_obj, name, None)), f"the GPI handle has no {name}"
+    assert "self._handle" in inspect.getsource(SimHandleBase.__init__)
+    # the write action gpi.writer uses is cocotb's plain (inertial) deposit
+    from cocotb.handle import _GPISetAction
+    assert _GPISetAction.DEPOSIT.value == gpi.DEPOSIT
 
 
 def test_finish_before_the_end_is_an_aborted_run(course, tmp_path):
@@ -299,7 +317,7 @@ def test_clock_must_suit_the_timer(course, tmp_path):
 
 def test_progress_line_when_forced(course, tmp_path, capsys):
     s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=True)
-    s._progress_next = 0.0
+    s.progress.next = 0.0
     run_session(s, constant(10, 30))
     err = capsys.readouterr().err
     assert "[box / Circle] t =" in err and "real time" in err and "section 1/1" in err

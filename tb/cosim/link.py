@@ -1,0 +1,178 @@
+"""The link between a session (this process) and a simulator process (GHDL or Verilator, with cocotb).
+
+The protocol (docs/architecture.md, "The engine's message protocol"): one Unix
+stream socket, little-endian fixed-size messages, one each way per plant step.
+This process sends :data:`TO_SIM` (plus :data:`PROBE` when the run dumps
+waves); the simulator (:mod:`tb.cosim.top_session`) answers :data:`FROM_SIM`
+at the end of each step (plus a view, or the end figures). The plant works one
+step ahead, so the two sides overlap (see :mod:`tb.cosim.rtl_engine`).
+
+:func:`serve_session` runs a session against a simulator started by a callable:
+the socket, the plant thread, interruption and the errors, shared by the GHDL
+and Verilator engines.
+"""
+from __future__ import annotations
+
+import json
+import shutil
+import socket
+import struct
+import tempfile
+import threading
+from pathlib import Path
+from typing import Callable
+
+from scomp.errors import UserError
+from tb.cosim.session import BoardInputs, BoardOutputs
+
+#: to the simulator: the run ended with the step just simulated (1) or not (0), then
+#: the inputs for the next step in board_sim's port order (tb.cosim.top_session._INPUT_PORTS):
+#: LCOUNT, RCOUNT, ECHO0..7 ticks, KEYS, SWITCHES, DI
+TO_SIM = struct.Struct("<BII8HBIH")
+#: after TO_SIM when the run dumps waves: the plant at the same boundary, for board_sim's
+#: plant_*_i ports (tb.cosim.waves.PLANT_PORTS): x, y (mm), heading (0.01 degree), the
+#: wheel speeds (mm/s), DIST0..7 (mm as the board reads them), section, side (mm)
+PROBE = struct.Struct("<5i8HHi")
+#: from the simulator, at the end of each step: kind, LVELCMD, RVELCMD (raw words),
+#: LPWM, RPWM (signed drives), LVEL, RVEL (words), SONAREN, SONAR_SEL, SONAR_PHASE,
+#: SONAR_ACTIVE, SONAR_PINGS; kind VIEW is followed by a 4-byte length and the view as JSON
+FROM_SIM = struct.Struct("<BHHhhHHBBHBH")
+OUTPUTS, VIEW, END = 0, 1, 2
+#: after END: the simulated time (ns) and the loop's wall time (s)
+END_INFO = struct.Struct("<dd")
+VIEW_LEN = struct.Struct("<I")
+
+
+def pack_inputs(inp: BoardInputs, ended: bool, probe: tuple | None = None) -> bytes:
+    msg = TO_SIM.pack(1 if ended else 0, inp.lcount & 0xFFFFFFFF, inp.rcount & 0xFFFFFFFF,
+                      *(v & 0xFFFF for v in inp.echo_ticks), inp.keys & 0xF, inp.switches & 0x3FFFF,
+                      inp.di & 0x7FF)
+    return msg if probe is None else msg + PROBE.pack(*probe)
+
+
+def unpack_outputs(msg: tuple, view: dict | None) -> BoardOutputs:
+    """A FROM_SIM message (less its kind) as the session's BoardOutputs."""
+    lcmd, rcmd, lpwm, rpwm, lvel, rvel, en, sel, phase, active, pings = msg
+    return BoardOutputs(lcmd, rcmd, lpwm, rpwm, lvel, rvel, en, sel, phase, bool(active), pings, view)
+
+
+def recv_exact(sock: socket.socket, n: int) -> bytes:
+    """``n`` bytes, or ConnectionError when the other side has gone."""
+    data = sock.recv(n, socket.MSG_WAITALL)
+    while len(data) < n:
+        more = sock.recv(n - len(data), socket.MSG_WAITALL)
+        if not more:
+            raise ConnectionError("the co-simulation link closed")
+        data += more
+    return data
+
+
+class PlantServer(threading.Thread):
+    """Serves one session to the simulator over the link (see tb.cosim.rtl_engine)."""
+
+    def __init__(self, session, listener: socket.socket, probe: bool = False) -> None:
+        super().__init__(name="cosim-plant", daemon=True)
+        self.session = session
+        self.listener = listener
+        self.probe = probe
+        self.end: tuple[float, float] | None = None    # the simulator's (sim_ns, wall_s) at the end
+        self.error: BaseException | None = None
+        self.closing = False
+        self.conn: socket.socket | None = None
+
+    def interrupt(self) -> None:
+        """Wake the thread from a blocking receive (the run was interrupted)."""
+        self.closing = True
+        conn = self.conn
+        if conn is not None:
+            try:
+                conn.shutdown(socket.SHUT_RDWR)
+            except OSError:
+                pass
+
+    def run(self) -> None:
+        try:
+            conn, _ = self.listener.accept()
+        except OSError as e:            # closed: the simulator never connected
+            if not self.closing:
+                self.error = e
+            return
+        self.conn = conn
+        try:
+            with conn:
+                self._serve(conn)
+        except BaseException as e:      # reported by serve_session
+            self.error = e
+
+    def _send(self, conn: socket.socket, inp: BoardInputs, ended: bool) -> None:
+        conn.sendall(pack_inputs(inp, ended, self.session.probe_values() if self.probe else None))
+
+    def _serve(self, conn: socket.socket) -> None:
+        s = self.session
+        self._send(conn, s.inputs(), False)
+        running = s.step_plant()                        # the plant over step 0
+        nxt = s.peek_inputs()
+        self._send(conn, nxt, not running)              # step 1's inputs, or: the run ends with step 0
+        while True:
+            kind, *outs = FROM_SIM.unpack(recv_exact(conn, FROM_SIM.size))
+            if kind == END:
+                self.end = END_INFO.unpack(recv_exact(conn, END_INFO.size))
+                return
+            view = None
+            if kind == VIEW:
+                (n,) = VIEW_LEN.unpack(recv_exact(conn, VIEW_LEN.size))
+                view = json.loads(recv_exact(conn, n))
+            s.take_outputs(unpack_outputs(outs, view))
+            if s.ended:
+                continue                                # the simulator sends END next
+            s.inputs_applied(nxt)                       # the simulator is applying them now
+            running = s.step_plant()
+            nxt = s.peek_inputs()
+            self._send(conn, nxt, not running)
+
+
+def serve_session(session, what: str, log: Path, simulate: Callable[[dict], None], *,
+                  probe: bool = False) -> tuple[float, float]:
+    """Run ``simulate(cfg)`` (it starts the simulator with ``$SCOMP_COSIM = json(cfg)``
+    and returns when it has exited) while a :class:`PlantServer` serves ``session``;
+    returns the simulator's ``(sim_ns, wall_s)``. ``what`` names the engine in errors
+    ("RTL", "Verilator"); ``log`` is the simulator's log, quoted when it ends without a result.
+    SIGINT/SIGTERM (docs/promises.md): no simulator left running, the plant thread woken."""
+    from scomp.signals import end_descendants
+
+    link_dir = Path(tempfile.mkdtemp(prefix="scomp-cosim-"))   # short: a socket path has ~100 characters
+    link = link_dir / "link"
+    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    listener.bind(str(link))
+    listener.listen(1)
+    server = PlantServer(session, listener, probe)
+    cfg = {"link": str(link), "step_ns": int(session.step_ns), "view_every": int(session.view_every),
+           "probe": probe}
+    interrupted = False
+    server.start()
+    try:
+        simulate(cfg)
+    except (RuntimeError, SystemExit):
+        pass                                            # judged by what the server got
+    except BaseException:
+        # the runner killed only the simulator's driver: end the simulation it started too
+        interrupted = True
+        end_descendants(1.0)
+        server.interrupt()
+        raise
+    finally:
+        server.closing = True
+        try:
+            listener.shutdown(socket.SHUT_RDWR)         # wakes a server still waiting to be connected
+        except OSError:
+            pass
+        listener.close()
+        server.join(timeout=2.0 if interrupted else 60)
+        shutil.rmtree(link_dir, ignore_errors=True)
+    if server.error is not None and not isinstance(server.error, (OSError, ConnectionError)):
+        raise server.error                              # the session's own error (a bug, a UserError)
+    if server.end is None or server.is_alive():
+        tail = log.read_text(errors="replace").strip().splitlines()[-20:] if log.exists() else []
+        why = f" ({type(server.error).__name__}: {server.error})" if server.error else ""
+        raise UserError(f"the {what} co-simulation ended without a result{why}; see {log}:\n" + "\n".join(tail))
+    return server.end
