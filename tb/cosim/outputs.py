@@ -1,25 +1,16 @@
-"""Files a co-simulation run writes: atomic writes, the trajectory CSV, the
-board log and the course picture (matplotlib, Agg back end)."""
+"""Files a co-simulation run writes: the trajectory CSV, the board log and the
+course picture (matplotlib, Agg back end), each atomically (scomp.fileio)."""
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import math
-import os
-import tempfile
 from pathlib import Path
-from typing import IO, Iterator, Sequence
+from typing import Sequence
 
 import numpy as np
 
-def _umask() -> int:
-    old = os.umask(0)
-    os.umask(old)
-    return old
-
-
-_FILE_MODE = 0o666 & ~_umask()
+from scomp.fileio import AtomicFile, atomic_write
 
 #: Board units: a wheel speed (``*_640cps``: forward positive) and LVEL/RVEL/LVELCMD/RVELCMD
 #: (``*_u``: the low byte of the command word, signed, as the board decodes it) in
@@ -31,31 +22,8 @@ TRAJ_COLUMNS = ("t_s", "x_cm", "y_cm", "heading_deg", "vl_640cps", "vr_640cps",
                 "lpwm_drive", "rpwm_drive", "sonaren", "lcount", "rcount", "keys", "section", "side_cm")
 
 
-@contextlib.contextmanager
-def atomic_open(path: Path, mode: str = "w") -> Iterator[IO]:
-    """Write to a temporary file beside ``path``, rename over it on success,
-    remove it on failure: readers never see a half-written file."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        os.fchmod(fd, _FILE_MODE)            # mkstemp makes 0600; give the usual umask mode
-        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8", "newline": ""})) as f:
-            yield f
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-
-
-def atomic_write(path: Path, data: str | bytes) -> None:
-    with atomic_open(path, "wb" if isinstance(data, bytes) else "w") as f:
-        f.write(data)
-
-
 def write_trajectory(path: Path, rows: Sequence[tuple]) -> None:
-    with atomic_open(path) as f:
+    with AtomicFile(path) as f:
         w = csv.writer(f, lineterminator="\n")
         w.writerow(TRAJ_COLUMNS)
         for r in rows:
@@ -83,7 +51,7 @@ def format_view(view: dict) -> str:
 
 
 def write_board_log(path: Path, entries: Sequence[tuple[float, dict]], header: str) -> None:
-    with atomic_open(path) as f:
+    with AtomicFile(path) as f:
         f.write(header.rstrip("\n") + "\n")
         if not entries:
             f.write("(the display was never sampled)\n")

@@ -17,6 +17,7 @@ from pathlib import Path
 import cocotb
 from cocotb.triggers import First, ReadOnly, RisingEdge, Timer, ValueChange
 
+from scomp.fileio import atomic_write
 from tb.models.board_view import read_view
 
 MEM_WORDS = 1024
@@ -78,8 +79,5 @@ async def run_program(dut):
     result["board"] = read_view(dut)
     result["lcd_violations"] = dut.lcd_violations_o.value.to_unsigned()
 
-    out = Path(cfg["result"])
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result))
-    tmp.replace(out)
+    atomic_write(Path(cfg["result"]), json.dumps(result))
     await Timer(1, unit="ns")

@@ -355,13 +355,13 @@ def plot_grid(results: Sequence[dict], path: Path) -> None:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=80)
     plt.close(fig)
-    from tb.cosim.outputs import atomic_write
+    from scomp.fileio import atomic_write
     atomic_write(path, buf.getvalue())
 
 
 # ------------------------------------------------------------------ command
 def write_outputs(out: Path, results: Sequence[dict], title: str) -> list[dict]:
-    from tb.cosim.outputs import atomic_write
+    from scomp.fileio import atomic_write
     rows = rows_of(results)
     out.mkdir(parents=True, exist_ok=True)
     atomic_write(out / "compare.md", markdown(rows, title))
@@ -445,7 +445,7 @@ def variant_seeds(text: str) -> list[int]:
 
 
 def write_variants(folder: Path, seeds: Sequence[int]) -> list[Path]:
-    from tb.cosim.outputs import atomic_write
+    from scomp.fileio import atomic_write
     folder.mkdir(parents=True, exist_ok=True)
     out = []
     for seed in seeds:

@@ -1,8 +1,6 @@
 """tb/cosim/waves.py and rtl_engine.py: the wave list, the VCD compaction (the dumps themselves: test_waves.py)."""
 from __future__ import annotations
 
-import re
-
 import pytest
 
 from tb.cosim.waves import compact_vcd, wave_signals, write_wave_opt
