@@ -12,10 +12,22 @@ costs more per step than the whole rest of the step's Python:
   write re-checks the range; these are the calls those make underneath, with the
   write action of ``COCOTB_TRUST_INERTIAL_WRITES=1`` (a plain deposit).
 
-The public route, measured on the demo's Right Wall (docs/waves.md): see
-:data:`PUBLIC_ROUTE_COST`. cocotb is pinned to 2.1.x (pyproject.toml);
+The public route (``SCOMP_COSIM_PUBLIC=1`` selects it in tb/cosim/top_session.py:
+``await Timer`` per step, ``handle.value`` reads and writes; the same run byte for
+byte, tests/system/test_rtl_engine.py::test_public_cocotb_route_runs_the_same)
+measured against this module, the simulator process's CPU time (GHDL and cocotb;
+Python there is serial with GHDL, so it is the run's critical path), the run
+without waves on a shared 2-core machine:
+
+* the demo's Right Wall (57 s simulated, 11 411 steps), twice each:
+  this module 23.8 and 21.8 s, the public route 26.5 and 23.5 s: +9.7 %
+  (about 190 us more a step);
+* its first 10 s, three times each: 3.48/3.55/3.83 s against 3.85/3.75/4.08 s: +7.5 %.
+
+That is the ~10 % the project allows at most, so this module stays the default.
+cocotb is pinned to 2.1.x (pyproject.toml);
 tests/unit/test_cosim_core.py::test_gpi_internals_canary fails loudly if the
-internals used here change.
+internals used here change (then SCOMP_COSIM_PUBLIC=1 is the way out).
 """
 from __future__ import annotations
 
@@ -24,10 +36,6 @@ from typing import Callable
 from cocotb import simulator
 from cocotb.triggers import GPITrigger
 from cocotb.utils import get_sim_steps
-
-#: what the public route (await Timer per step, handle.value reads and writes) cost on
-#: the demo's Right Wall against this module, measured (docs/waves.md)
-PUBLIC_ROUTE_COST = "see docs/waves.md"
 
 #: cocotb's write action for a plain (inertial) deposit, as ``handle.value = v`` uses it
 DEPOSIT = 0

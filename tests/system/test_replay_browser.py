@@ -122,15 +122,20 @@ return {lcd, segs, ledr, ledg, keys, robot, clock: document.getElementById('cloc
 """
 
 
+def _open(drv, run_dir: Path, moment: str = "") -> None:
+    drv.get((run_dir / "replay.html").as_uri() + moment)
+    assert drv.execute_script("return document.body.dataset.ready") == "1"
+
+
 def test_replay_in_browser(driver, run_dir: Path):
+    """Seek to several moments: the page shows what board.log and trajectory.csv say then."""
     drv = driver
     board = _board_entries(run_dir)
     traj = _trajectory(run_dir)
     assert board and traj
     bt = [e["t"] for e in board]
     tt = [float(r["t_s"]) for r in traj]
-    drv.get((run_dir / "replay.html").as_uri())
-    assert drv.execute_script("return document.body.dataset.ready") == "1"
+    _open(drv, run_dir)
     errors = [e for e in drv.get_log("browser") if e.get("level") == "SEVERE"]
     assert not errors, errors
 
@@ -161,9 +166,14 @@ def test_replay_in_browser(driver, run_dir: Path):
         assert drv.execute_script("return location.hash") == f"#t={t}"
         drv.save_screenshot(str(run_dir / f"replay_t{t:07.3f}.png"))
     assert 0b0111 in seen_keys, "KEY3 was never shown pressed (it is, 0.5 to 0.7 s)"
+    shots = sorted(run_dir.glob("replay_t*.png"))
+    assert len(shots) >= len(moments) and all(p.stat().st_size > 10_000 for p in shots)
 
-    # a shared moment: opening the page with #t=... shows that moment
-    drv.get((run_dir / "replay.html").as_uri() + "#t=20.5")
+
+def test_replay_controls(driver, run_dir: Path):
+    """A shared moment (#t=), the step buttons, play at x1 and x16."""
+    drv = driver
+    _open(drv, run_dir, "#t=20.5")
     assert drv.execute_script("return document.body.dataset.t") == "20.500"
 
     # step by 100 ms
@@ -197,7 +207,12 @@ def test_replay_in_browser(driver, run_dir: Path):
     assert 16 * 0.5 <= t2 - t1 <= 16 * (wall + 0.1), (t1, t2, wall)
     drv.save_screenshot(str(run_dir / f"replay_t{t2:07.3f}.png"))
 
-    # jumps to events: the finish and a section
+
+def test_replay_jumps(driver, run_dir: Path):
+    """The event buttons (the finish, the sections, the corners) and the slider."""
+    drv = driver
+    traj = _trajectory(run_dir)
+    _open(drv, run_dir)
     buttons = drv.find_elements("css selector", "button.ev")
     labels = [b.text for b in buttons]
     assert any(lb.startswith("finished") for lb in labels), labels
@@ -213,5 +228,3 @@ def test_replay_in_browser(driver, run_dir: Path):
     # the slider
     drv.execute_script("const s = document.getElementById('slider'); s.value = 30; s.dispatchEvent(new Event('input'));")
     assert drv.execute_script("return document.body.dataset.t") == "30.000"
-    shots = sorted(run_dir.glob("replay_t*.png"))
-    assert len(shots) >= len(moments) and all(p.stat().st_size > 10_000 for p in shots)

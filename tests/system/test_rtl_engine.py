@@ -57,3 +57,25 @@ def test_wave_signals_name_every_signal_without_wildcards(tmp_path, use):
     # the plant only in the co-simulation's dump; the per-clock CPU signals only in scomp run's
     assert ("plant_x_mm_i" in names) == (use == "sim")
     assert ("state_pos" in names) == ("fetch_o" in names) == (use == "run")
+
+
+@pytest.mark.simulator_required
+def test_public_cocotb_route_runs_the_same(tmp_path, monkeypatch):
+    """The co-simulation through cocotb's public API only (SCOMP_COSIM_PUBLIC=1: await
+    Timer per step, handle.value reads and writes; tb/cosim/gpi.py says why it is not
+    the default) gives the same run, byte for byte, as the default route."""
+    from robot_model.course import COURSES_DIR
+    from tb.cli import main
+
+    text = (COURSES_DIR / "demo.toml").read_text()
+    course = tmp_path / "demo2.toml"
+    course.write_text(text.replace("time_limit_s = 300", "time_limit_s = 2"))
+    files = {}
+    for route in ("gpi", "public"):
+        if route == "public":
+            monkeypatch.setenv("SCOMP_COSIM_PUBLIC", "1")
+        out = tmp_path / route
+        assert main(["sim", "--course", str(course), "--run", "Right Wall", "--out", str(out), "--quiet"]) == 0
+        d = out / "demo" / "Right_Wall"
+        files[route] = [(d / n).read_text() for n in ("trajectory.csv", "board.log")]
+    assert files["gpi"] == files["public"]
