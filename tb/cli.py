@@ -59,7 +59,9 @@ def _run(sub) -> None:
     r.add_argument("--json", action="store_true", help="print one JSON line")
     r.add_argument("--trace", type=A.name, metavar="FILE",
                    help="(iss) one line per instruction to this file (default: none)")
-    r.add_argument("--waves", type=A.name, metavar="FILE", help="(rtl) a wave dump of the run (default: none)")
+    r.add_argument("--waves", type=A.name, metavar="FILE",
+                   help="(rtl) dump the run's signals to this file: FST (.fst) or VCD (.vcd) by its name, "
+                   "and a GTKWave save file beside it, <file>.gtkw (default: none)")
 
 
 def _sim(sub) -> None:
@@ -81,7 +83,8 @@ def _sim(sub) -> None:
                    help="the operator's key presses, 'KEYk@AT[:HOLD],...' in simulated seconds "
                    "(default: 'KEY3@0.5:0.2,KEY2@1.0:0.2'; KEY0 resets SCOMP)")
     s.add_argument("--waves", nargs="?", const="fst", choices=A.WAVE_FORMATS, metavar="{fst,vcd}",
-                   help="also dump the waves, in this format (fst when given bare; default: no waves)")
+                   help="(rtl) also dump the board's and the plant's signals in this format, with "
+                   "waves.gtkw for GTKWave (fst when given bare; default: no waves)")
     A.add_out(s, "build/sim")
     s.add_argument("--json", action="store_true", help="print each run's result.json line (the table goes to stderr)")
 

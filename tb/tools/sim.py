@@ -6,7 +6,7 @@ robot file, before anything runs; assembles the firmware (default
 the course (or the one named) with the chosen engine; prints a results table
 in the shape of the seed's Table 1 and leaves each run's files in
 ``<out>/<course>/<run>/`` (result.json, trajectory.csv, path.png, board.log,
-and with ``--waves`` plant.vcd, rtl.vcd, waves.gtkw).
+and with ``--waves`` rtl.fst (or rtl.vcd) and waves.gtkw).
 """
 from __future__ import annotations
 
@@ -141,11 +141,7 @@ def _run_one(engine: str, session, words: list[int], mif_path: Path, board: str)
             from tb.cosim.verilator_engine import run_session_verilator
             return run_session_verilator(session, mif_path, profile=board)
         from tb.cosim.rtl_engine import run_session_rtl
-        result = run_session_rtl(session, mif_path, profile=board)
-    if session.waves:
-        from tb.cosim.waves import finalize_waves
-        finalize_waves(session.out_dir, since=session.t_wall0)
-    return result
+        return run_session_rtl(session, mif_path, profile=board)
 
 
 def _aborted(session, out_dir: Path, course, run, fw: Path, args, engine: str) -> None:
@@ -190,7 +186,7 @@ def cli_sim(args) -> int:
     from scomp.signals import Terminated
     from tb.tools.progress import get_logger
     log = get_logger("sim")
-    waves = getattr(args, "waves", None) or False
+    waves = getattr(args, "waves", None) or None
     ensure_folder(out_root, "--out folder")
     with ExitStack() as locks:
         for run in runs:
