@@ -12,25 +12,28 @@ import pytest
 from scomp import ROOT
 from scomp.errors import UserError
 from tb.tools import batch
+from tests.system.cases import DRIVE
 
-# Drives straight at speed 40 until the side sonar 5 reads under 15 cm (never, on
-# the straight course), so the run ends by reaching the end of the wall.
-STRAIGHT = """\
-        ORG     0
-Start:  LOAD    Sonar5       ; enable sonar 5 (LOAD: SCASM 2011's LOADI is a NOP word)
-        OUT     SONAREN
-Go:     LOAD    Speed
-        OUT     LVELCMD
-        OUT     RVELCMD
-        JUMP    Go
-Sonar5: DW      &B100000
-Speed:  DW      40
-SONAREN: EQU &HB2
-LVELCMD: EQU &H83
-RVELCMD: EQU &H8B
-"""
+STRAIGHT = DRIVE                    # never halts; on the straight course it reaches the wall's end
 
 BROKEN = "Start: LOAD Nowhere\n       JUMP Start\n"
+
+
+def _job_command(job, monkeypatch) -> list[str]:
+    """The ``scomp sim`` command line ``run_job`` starts for ``job`` (not run)."""
+    from tb.tools import batch_jobs
+    seen = []
+
+    class Started(Exception):
+        pass
+
+    def fake_popen(cmd, *a, **kw):
+        seen.append(cmd)
+        raise Started
+    monkeypatch.setattr(batch_jobs.subprocess, "Popen", fake_popen)
+    with pytest.raises(Started):
+        batch.run_job(job)
+    return seen[0]
 
 
 def _args(**kw) -> argparse.Namespace:
@@ -141,18 +144,8 @@ def test_board_profile_reaches_every_job(tmp_path, monkeypatch):
     jobs, _ = batch.plan(_args(firmware=[str(tmp_path / "a.asm")], course=["straight"], board="course",
                                out=str(tmp_path / "o")))
     assert [j.board for j in jobs] == ["course"]
-    seen: list[list[str]] = []
-
-    class Done(Exception):
-        pass
-
-    def fake_popen(cmd, *a, **kw):
-        seen.append(cmd)
-        raise Done
-    monkeypatch.setattr(batch.subprocess, "Popen", fake_popen)
-    with pytest.raises(Done):
-        batch.run_job(jobs[0])
-    assert seen[0][seen[0].index("--board") + 1] == "course"
+    cmd = _job_command(jobs[0], monkeypatch)
+    assert cmd[cmd.index("--board") + 1] == "course"
     jobs, _ = batch.plan(_args(firmware=[str(tmp_path / "a.asm")], course=["straight"], out=str(tmp_path / "o")))
     assert jobs[0].board is None
     f = tmp_path / "b.toml"
@@ -161,3 +154,19 @@ def test_board_profile_reaches_every_job(tmp_path, monkeypatch):
     f.write_text('board = "de2"\n')
     with pytest.raises(UserError, match=r"b\.toml: key 'board'"):
         batch.load_batch_file(f)
+
+
+def test_clk_hz_and_engine_reach_every_job(tmp_path, monkeypatch):
+    """--clk-hz goes to every job's `scomp sim`; --engine wins over the batch
+    file's engine, which wins over the default (rtl)."""
+    (tmp_path / "a.asm").write_text(STRAIGHT)
+    spec = tmp_path / "b.toml"
+    spec.write_text('engine = "iss"\n')
+    jobs, _ = batch.plan(_args(spec=str(spec), engine=None, clk_hz=200_000, firmware=[str(tmp_path / "a.asm")],
+                               course=["straight"], out=str(tmp_path / "o")))
+    assert jobs[0].clk_hz == 200_000 and jobs[0].engine == "iss"
+    jobs2, _ = batch.plan(_args(engine=None, firmware=[str(tmp_path / "a.asm")], course=["straight"],
+                                out=str(tmp_path / "o")))
+    assert jobs2[0].engine == "rtl" and jobs2[0].clk_hz == 100_000
+    cmd = _job_command(jobs[0], monkeypatch)
+    assert cmd[cmd.index("--clk-hz") + 1] == "200000" and cmd[cmd.index("--engine") + 1] == "iss"

@@ -10,28 +10,11 @@ import pytest
 
 from scomp.errors import UserError
 from tb.tools import compare
+from tests.system.cases import straight_course
 
 ROOT = Path(__file__).resolve().parents[2]
 
-SHORT = """\
-name = "short"
-time_limit_s = 40
-[[walls]]
-id = "A"
-points_cm = [[0, 0], [80, 0], [160, 0]]
-[[runs]]
-name = "Right Wall"
-side = "right"
-follow = "A"
-start = { x_cm = 15, y_cm = 30, heading_deg = 0 }
-switches = 0x0020
-[[runs]]
-name = "Left Wall"
-side = "left"
-follow = "A"
-start = { x_cm = 15, y_cm = -30, heading_deg = 0 }
-switches = 0x0420
-"""
+SHORT = straight_course("short", 160, 40)
 
 
 @pytest.fixture
@@ -69,7 +52,10 @@ def test_cli_compare_writes_table_csv_and_grid(courses, tmp_path, capsys, monkey
     rc = compare.cli_compare(Namespace(out=str(out), engine="iss", courses_dir=courses))
     assert rc == 0
     md = (out / "compare.md").read_text()
-    assert md == capsys.readouterr().out.split("outputs:")[0].split("...\n", 1)[1]
+    lines, tables = capsys.readouterr().out.split("\n\n", 1)
+    assert tables == md                      # the tables at the end, on stdout
+    lines = lines.splitlines()               # before them, each run's line as it ended
+    assert len(lines) == 8 and all(" / short / " in ln and ln.endswith("finished") for ln in lines), lines
     rows = list(csv.DictReader(io.StringIO((out / "compare.csv").read_text())))
     assert len(rows) == 8 and set(rows[0]) == set(compare.COLUMNS)
     for r in rows:                           # a straight wall: every run perfect
