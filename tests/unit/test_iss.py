@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from scomp import isa
 from scomp.iss import Iss
-from tests.unit.iss_reference import I, Recorder, RefCpu, both, image, state
+from tests.unit.iss_reference import I, RefCpu, both, image, state
 
 
 def ac_after(*words: int, data: dict[int, int] | None = None) -> int:

@@ -7,8 +7,6 @@ model (tests/unit/iss_reference.py) as well as on the ISS.
 from __future__ import annotations
 
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from scomp import isa
 from scomp.iss import Iss

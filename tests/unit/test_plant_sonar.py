@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from robot_model.amigobot import AmigoBot, Pose
 from robot_model.config import load_robot
 from robot_model.sonar import NO_ECHO, SonarModel, board_mm
 
