@@ -32,157 +32,47 @@ whose bus word was on the bus in a 10 kHz tick's clock with a low nibble of
 1, 2 or 3 are kept).  The robot controllers (sonar, wheels) are stepped only
 when they are asked: at an IO access to their addresses, at :meth:`advance`
 and at :meth:`view`.
+
+The modules: :mod:`scomp.board_map` (IO addresses, profiles, time constants,
+the divider phase), :mod:`scomp.board_lcd` (the LCD), :mod:`scomp.board_robot`
+(the robot's controllers) and this one (the Board: time, inputs, reset, the
+IO bus, the latches); every public name of the others is importable from
+here.
 """
 from __future__ import annotations
 
 import bisect
-import hashlib
 from dataclasses import dataclass, field
 
+from scomp.board_lcd import (  # re-exported (__all__)
+    SEED_WORDS, FIXED_WORDS, LCD_WIDTH, BLANK_LINE, seed_word, fixed_word, course_word,
+    LCD_POWER_TICKS, LCD_INIT_LOW_TICKS, LCD_FRAME_LOW_TICKS, LCD_INIT_COMMANDS, LCD_SET_ADDRESS,
+    lcd_init_fall, LCD_DISPLAY_OFF_TICK, LCD_DISPLAY_ON_TICK, LCD_ADDRESS0_TICK, LCD_WRITE_TICKS,
+    LCD_REFRESH_TICKS, lcd_char_fall, LcdView,
+)
+from scomp.board_map import (  # re-exported (__all__)
+    SWITCHES, LEDS, TIMER, XIO, SEVENSEG, SEVENSEG2, LCD, GLED, LPOSLOW, LPOSHIGH, LVEL, LVELCMD,
+    RPOSLOW, RPOSHIGH, RVEL, RVELCMD, SONAR0, DIST0, SONALARM, SONARINT, SONAREN, WHEELS_FIRST,
+    WHEELS_LAST, SONAR_FIRST, SONAR_LAST, IO_NAMES, PROFILES, DEFAULT_PROFILE, KEYS_RELEASED,
+    NO_ECHO, RESET_TO_FETCH, POWER_ON_EPOCH, SEG_FONT, SEG_DARK, _SEG_CHAR, divider_phase,
+    _check_clk, profile_code, check_profile,
+)
+from scomp.board_robot import RobotDevices
 from scomp.errors import UserError
 from scomp.iss import IoBus
 
-# IO addresses (IR[7:0]); names as in the 2011 firmware's EQU tables (de2-io-map.md).
-SWITCHES = 0x00
-LEDS = 0x01
-TIMER = 0x02
-XIO = 0x03
-SEVENSEG = 0x04
-SEVENSEG2 = 0x05
-LCD = 0x06
-GLED = 0x08
-LPOSLOW = 0x80
-LPOSHIGH = 0x81
-LVEL = 0x82
-LVELCMD = 0x83
-RPOSLOW = 0x88
-RPOSHIGH = 0x89
-RVEL = 0x8A
-RVELCMD = 0x8B
-SONAR0 = 0xA0        # raw echo times SONAR0..SONAR7 = 0xA0..0xA7
-DIST0 = 0xA8         # DIST0..DIST7 = 0xA8..0xAF
-SONALARM = 0xB0
-SONARINT = 0xB1
-SONAREN = 0xB2
-WHEELS_FIRST, WHEELS_LAST = 0x80, 0x8F
-SONAR_FIRST, SONAR_LAST = 0xA0, 0xB7
-
-IO_NAMES: dict[str, int] = {
-    "SWITCHES": SWITCHES, "LEDS": LEDS, "TIMER": TIMER, "XIO": XIO,
-    "SEVENSEG": SEVENSEG, "SEVENSEG2": SEVENSEG2, "LCD": LCD, "GLED": GLED,
-    "LPOSLOW": LPOSLOW, "LPOSHIGH": LPOSHIGH, "LVEL": LVEL, "LVELCMD": LVELCMD,
-    "RPOSLOW": RPOSLOW, "RPOSHIGH": RPOSHIGH, "RVEL": RVEL, "RVELCMD": RVELCMD,
-    **{f"SONAR{i}": SONAR0 + i for i in range(8)},
-    **{f"DIST{i}": DIST0 + i for i in range(8)},
-    "SONALARM": SONALARM, "SONARINT": SONARINT, "SONAREN": SONAREN,
-}
-
-PROFILES: tuple[str, ...] = ("course", "seed", "seed-fixed")
-DEFAULT_PROFILE = "seed"
-KEYS_RELEASED = 0b1111   # KEY3..KEY0, active low
-NO_ECHO = 0xFFFF
-
-#: Clock edges from the reset edge (the last edge that sees reset) to the edge
-#: that ends SCOMP's first FETCH: one clock in the RESET state, then FETCH.
-RESET_TO_FETCH = 2
-#: ``epoch`` at power-on: the edge that ends the first FETCH of the RTL board
-#: (rtl/de2_top.vhd's reset synchroniser starts in reset; see docs/io-map.md).
-POWER_ON_EPOCH = 3
-
-# ------------------------------------------------------------------ 7 segments
-#: HEX_DISP font, segments active low, bit 6 = g .. bit 0 = a.
-SEG_FONT: tuple[int, ...] = (0x40, 0x79, 0x24, 0x30, 0x19, 0x12, 0x02, 0x78,
-                             0x00, 0x10, 0x08, 0x03, 0x46, 0x21, 0x06, 0x0E)
-SEG_DARK = 0x7F
-
-# ------------------------------------------------------------------ LCD words
-#: ``seed`` profile: the live bus's low nibble -> the word (others: RDY!).
-SEED_WORDS: dict[int, str] = {1: "KEY2", 2: "RGHT", 3: "LEFT"}
-#: ``seed-fixed`` profile: the latched code -> the word.
-FIXED_WORDS: tuple[str, ...] = ("RDY!", "KEY2", "RGHT", "LEFT", "FRWD", "ITRN", "ADJO", "ADJI", "DONE", "STOP")
-LCD_WIDTH = 16
-BLANK_LINE = " " * LCD_WIDTH
-
-
-def seed_word(nibble: int) -> str:
-    """The ``seed`` LCD's word for a live-bus low nibble."""
-    return SEED_WORDS.get(nibble & 0xF, "RDY!")
-
-
-def fixed_word(code: int) -> str:
-    """The ``seed-fixed`` LCD's word for a written code: a state word for
-    0..9, else ``?`` and the low 12 bits as three hex digits."""
-    code &= 0xFFFF
-    if code < len(FIXED_WORDS):
-        return FIXED_WORDS[code]
-    return f"?{code & 0xFFF:03X}"
-
-
-def course_word(value: int) -> str:
-    """The ``course`` LCD's text: four upper-case hex digits, MSD first."""
-    return f"{value & 0xFFFF:04X}"
-
-
-# LCD controller schedule (rtl/slcd.vhd), in 10 kHz ticks counted from the
-# reset edge R (tick 1 = the first tick edge after R).  The controller waits
-# LCD_POWER_TICKS, raises E for one tick; E falls (the HD44780 takes RS/D) at
-# the next tick; one clock after each fall it puts the next write's RS/D on
-# the pins (the seed word picked at the fall's tick, the latched word as it
-# is after the fall's edge); E stays low LCD_INIT_LOW_TICKS after an init
-# command, LCD_FRAME_LOW_TICKS after a refresh write.
-LCD_POWER_TICKS = 1000            # about 100 ms
-LCD_INIT_LOW_TICKS = 100          # about 10 ms
-LCD_FRAME_LOW_TICKS = 1           # refresh: a write every 2 ticks, 5 writes = 1 ms
-LCD_INIT_COMMANDS: tuple[int, ...] = (0x38, 0x38, 0x38, 0x38, 0x08, 0x01, 0x0C, 0x04)
-LCD_SET_ADDRESS = 0x8A            # DDRAM 0x0A: line 1, column 11 (1-based); entry mode 04 moves left
-
-
-def lcd_init_fall(i: int) -> int:
-    """Tick of the HD44780's latch of init command ``i`` (0..7)."""
-    return LCD_POWER_TICKS + 1 + i * (LCD_INIT_LOW_TICKS + 1)
-
-
-LCD_DISPLAY_OFF_TICK = lcd_init_fall(LCD_INIT_COMMANDS.index(0x08))
-LCD_DISPLAY_ON_TICK = lcd_init_fall(LCD_INIT_COMMANDS.index(0x0C))
-#: the first refresh's set-address write; c_j of refresh m falls W*(j+1) later + 5*W*m.
-LCD_ADDRESS0_TICK = lcd_init_fall(len(LCD_INIT_COMMANDS) - 1) + LCD_INIT_LOW_TICKS + 1
-LCD_WRITE_TICKS = LCD_FRAME_LOW_TICKS + 1
-LCD_REFRESH_TICKS = 5 * LCD_WRITE_TICKS
-
-
-def lcd_char_fall(m: int, j: int) -> int:
-    """Tick at which c_j (0..3) of refresh ``m`` (0, 1, ...) reaches the HD44780."""
-    return LCD_ADDRESS0_TICK + m * LCD_REFRESH_TICKS + (j + 1) * LCD_WRITE_TICKS
-
-
-def divider_phase(seed: int, clk_hz: int) -> int:
-    """DIVIDER_PHASE (0 .. clk_hz // 10 - 1) of a run's ``seed``.
-
-    The first 8 bytes of SHA-256 of ``"de2bot-divider-phase:<seed>:<clk_hz>"``
-    (ASCII, decimal integers), big-endian, modulo ``clk_hz // 10``: the same in
-    every process and Python version.  Every engine (ISS, RTL, co-simulation)
-    takes the phase from here.
-    """
-    _check_clk(clk_hz)
-    digest = hashlib.sha256(f"de2bot-divider-phase:{int(seed)}:{int(clk_hz)}".encode("ascii")).digest()
-    return int.from_bytes(digest[:8], "big") % (clk_hz // 10)
-
-
-def _check_clk(clk_hz: int) -> None:
-    if not isinstance(clk_hz, int) or clk_hz <= 0 or clk_hz % 10_000:
-        raise UserError(f"clock frequency {clk_hz} Hz: must be a positive multiple of 10000 "
-                        "(the 10 kHz tick is a whole number of clocks)")
-
-
-def profile_code(profile: str) -> int:
-    """The RTL's BOARD_PROFILE generic (0 course, 1 seed, 2 seed-fixed)."""
-    return PROFILES.index(check_profile(profile))
-
-
-def check_profile(profile: str) -> str:
-    if profile not in PROFILES:
-        raise UserError(f"board profile {profile!r}: must be one of {', '.join(PROFILES)}")
-    return profile
+__all__ = [
+    "BLANK_LINE", "DEFAULT_PROFILE", "DIST0", "FIXED_WORDS", "GLED", "IO_NAMES", "KEYS_RELEASED",
+    "LCD", "LCD_ADDRESS0_TICK", "LCD_DISPLAY_OFF_TICK", "LCD_DISPLAY_ON_TICK",
+    "LCD_FRAME_LOW_TICKS", "LCD_INIT_COMMANDS", "LCD_INIT_LOW_TICKS", "LCD_POWER_TICKS",
+    "LCD_REFRESH_TICKS", "LCD_SET_ADDRESS", "LCD_WIDTH", "LCD_WRITE_TICKS", "LEDS", "LPOSHIGH",
+    "LPOSLOW", "LVEL", "LVELCMD", "LcdView", "NO_ECHO", "POWER_ON_EPOCH", "PROFILES",
+    "RESET_TO_FETCH", "RPOSHIGH", "RPOSLOW", "RVEL", "RVELCMD", "SEED_WORDS", "SEG_DARK",
+    "SEG_FONT", "SEVENSEG", "SEVENSEG2", "SONALARM", "SONAR0", "SONAREN", "SONARINT", "SONAR_FIRST",
+    "SONAR_LAST", "SWITCHES", "TIMER", "WHEELS_FIRST", "WHEELS_LAST", "XIO", "check_profile",
+    "course_word", "divider_phase", "fixed_word", "lcd_char_fall", "lcd_init_fall", "profile_code",
+    "seed_word", "Board",
+]
 
 
 @dataclass
@@ -246,8 +136,30 @@ class _Synced:
         return self.values[max(i, 0)]
 
 
-class Board(IoBus):
-    """The DE2 board of Fall 2011 (de2_top) on SCOMP's IO bus, edge-exact."""
+class _SyncedInput:
+    """A Board input pin behind its :class:`_Synced` (attribute ``slot``):
+    reads as set last; a write masked to ``mask`` bits, stamped with the
+    edge the board stands after."""
+
+    def __init__(self, slot: str, mask: int, doc: str) -> None:
+        self.slot = slot
+        self.mask = mask
+        self.__doc__ = doc
+
+    def __get__(self, board, owner=None):
+        if board is None:
+            return self
+        return getattr(board, self.slot).now
+
+    def __set__(self, board, value: int) -> None:
+        getattr(board, self.slot).set(value & self.mask, board._edge)
+
+
+class Board(LcdView, RobotDevices, IoBus):
+    """The DE2 board of Fall 2011 (de2_top) on SCOMP's IO bus, edge-exact.
+
+    The LCD is :class:`scomp.board_lcd.LcdView`'s part, the robot's
+    controllers :class:`scomp.board_robot.RobotDevices`'."""
 
     def __init__(self, clk_hz: int = 100_000, profile: str = DEFAULT_PROFILE, phase: int = 0,
                  switches: int = 0) -> None:
@@ -276,32 +188,9 @@ class Board(IoBus):
         self._init_robot()
 
     # ---------------------------------------------------------------- inputs
-    @property
-    def switches(self) -> int:
-        """SW15..SW0 (1 = up), as set last."""
-        return self._sw.now
-
-    @switches.setter
-    def switches(self, value: int) -> None:
-        self._sw.set(value & 0xFFFF, self._edge)
-
-    @property
-    def keys(self) -> int:
-        """KEY3..KEY0 pins, active low (KEY0 is the reset: see :meth:`reset`)."""
-        return self._keys.now
-
-    @keys.setter
-    def keys(self, value: int) -> None:
-        self._keys.set(value & 0xF, self._edge)
-
-    @property
-    def di(self) -> int:
-        """The robot's digital inputs DI10..DI0 (XIO bits 13..3)."""
-        return self._di.now
-
-    @di.setter
-    def di(self, value: int) -> None:
-        self._di.set(value & 0x7FF, self._edge)
+    switches = _SyncedInput("_sw", 0xFFFF, "SW15..SW0 (1 = up), as set last.")
+    keys = _SyncedInput("_keys", 0xF, "KEY3..KEY0 pins, active low (KEY0 is the reset: see :meth:`reset`).")
+    di = _SyncedInput("_di", 0x7FF, "The robot's digital inputs DI10..DI0 (XIO bits 13..3).")
 
     # ---------------------------------------------------------------- time
     @property
@@ -440,56 +329,6 @@ class Board(IoBus):
         keep = edge - 4 * LCD_REFRESH_TICKS * self.T
         self._bus_nibbles = {e: n for e, n in self._bus_nibbles.items() if e >= keep}
 
-    # ---------------------------------------------------------------- LCD
-    def lcd_lines(self, edge: int) -> list[str]:
-        """What the HD44780 shows after edge ``edge`` (two 16-character lines)."""
-        return self._lcd_text(self.ticks_between(self._reset_edge, edge))
-
-    def _lcd_text(self, n: int) -> list[str]:
-        """The HD44780's text after controller tick ``n`` (ticks since the reset edge)."""
-        if n < LCD_DISPLAY_OFF_TICK:
-            return list(self._lcd_before)          # what it showed when KEY0 came (blank at power-on)
-        if n < LCD_DISPLAY_ON_TICK:
-            return [BLANK_LINE, BLANK_LINE]
-        line = [" "] * LCD_WIDTH
-        for j in range(4):                         # c0..c3 land at columns 11, 10, 9, 8 (1-based)
-            done = n - lcd_char_fall(0, j)
-            if done < 0:
-                continue
-            fall = lcd_char_fall(done // LCD_REFRESH_TICKS, j)
-            line[10 - j] = self._lcd_char(j, self.tick_edge(fall - LCD_WRITE_TICKS))
-        return ["".join(line), BLANK_LINE]
-
-    def _lcd_char(self, j: int, load_edge: int) -> str:
-        """c_j as the controller loads it one clock after the tick edge ``load_edge``
-        (the previous write's fall): the seed's word picked at that tick, or the
-        latched word as it is after that edge."""
-        if self.profile == "seed":
-            word = seed_word(self._bus_nibbles.get(load_edge, 0))
-        elif self.profile == "seed-fixed":
-            word = fixed_word(self._lcd_latch.at(load_edge + 1))
-        else:
-            word = course_word(self._lcd_latch.at(load_edge + 1))
-        return word[3 - j]              # c3..c0 = the word's letters left to right
-
-    def lcd_frame_edge(self, after: int, k: int = 1) -> int:
-        """The edge of the ``k``-th LCD frame end (c3's E fall, board_sim's
-        ``lcd_frames_o`` step) after edge ``after``."""
-        n = self.ticks_between(self._reset_edge, after)
-        m = max(0, -(-(n + 1 - lcd_char_fall(0, 3)) // LCD_REFRESH_TICKS))
-        return self.tick_edge(lcd_char_fall(m + k - 1, 3))
-
-    def _lcd_snapshot(self, edge: int) -> list[str]:
-        """The text the HD44780 keeps when KEY0 takes hold at the edge after
-        ``edge``: if E is high then, the reset's E fall completes that write."""
-        n = self.ticks_between(self._reset_edge, edge)
-        if n + 1 >= LCD_DISPLAY_OFF_TICK:
-            k = n + 1 - LCD_ADDRESS0_TICK
-            init_fall = any(n + 1 == lcd_init_fall(i) for i in range(len(LCD_INIT_COMMANDS)))
-            if init_fall or (k >= 0 and k % LCD_WRITE_TICKS == 0):
-                n += 1                  # E high after ``edge``: the reset's E fall latches the write
-        return self._lcd_text(n)
-
     # ---------------------------------------------------------------- view
     def seg_bits(self) -> list[int]:
         """The 7 segment bits of HEX7 .. HEX0 (0 = lit)."""
@@ -511,120 +350,3 @@ class Board(IoBus):
             "ledr": (1 << 17) | (self.leds & 0xFFFF),      # LEDR17 alive = 1, LEDR16 power-fail = 0
             "ledg": self.gled & 0x1FF,
         }
-
-    # ---------------------------------------------------------------- robot
-    # The controllers are scomp.robot_ctrl's (owner: robot), stepped here in
-    # the order robot_ctrl's docstring gives for one edge: an IN reads the
-    # state after the edge before its strobe's end; ticks and 10 Hz rises at
-    # an edge come before an OUT latched at that edge.
-    def _init_robot(self) -> None:
-        from scomp.robot_ctrl import SonarCtrl, Wheels
-        self.sonar = SonarCtrl()
-        self.wheels = Wheels()
-        self._sonar_edge = self._wheels_edge = self._reset_edge   # each is up to date after this edge
-
-    def _robot_reset(self, reset_edge: int) -> None:
-        """The controllers' KEY0 at ``reset_edge`` (what they are up to before
-        it, :meth:`reset` has advanced)."""
-        self.sonar.reset(tick=self.is_tick(reset_edge))
-        self.wheels.reset(self.lcount, self.rcount)
-        self._sonar_edge = self._wheels_edge = reset_edge
-
-    def _sonar_advance(self, edge: int) -> None:
-        start = self._sonar_edge
-        if edge > start:
-            T, ph = self.T, self.phase
-            n = (edge + ph) // T - (start + ph) // T
-            if n:
-                self.sonar.echo_ticks = self.echo_ticks
-                self.sonar.run_ticks(n)
-            self._sonar_edge = edge
-
-    def _wheels_advance(self, edge: int) -> None:
-        start = self._wheels_edge
-        if edge > start:
-            rises = self.rises_between(start, edge)
-            w = self.wheels
-            for _ in range(rises):
-                w.rise_10hz(self.lcount, self.rcount)
-            self._wheels_edge = edge
-
-    def _robot_advance(self, edge: int) -> None:
-        self._sonar_advance(edge)
-        self._wheels_advance(edge)
-
-    def advance(self, edge: int) -> None:
-        """Bring the time-driven devices up to edge ``edge`` (inclusive): the
-        sonar's 10 kHz ticks and the wheels' 10 Hz edges, with the inputs
-        (``lcount``, ``rcount``, ``echo_ticks``) as they are now.  A
-        co-simulation advances to the edge before its step boundary, then sets
-        the next step's inputs.  (IO accesses bring only the controller they
-        address up to date.)"""
-        if edge > self._edge:
-            self._edge = edge
-        self._sonar_advance(edge)
-        self._wheels_advance(edge)
-
-    def _robot_read(self, addr: int, edge: int) -> int:
-        if addr <= WHEELS_LAST:
-            self._wheels_advance(edge - 1)
-            return self.wheels.read(addr, self.lcount, self.rcount)
-        self._sonar_advance(edge - 1)
-        return self.sonar.read(addr)
-
-    def _robot_write(self, addr: int, value: int, edge: int) -> None:
-        if addr <= WHEELS_LAST:
-            self._wheels_advance(edge)
-            self.wheels.write(addr, value)
-        else:
-            self._sonar_advance(edge)
-            self.sonar.write(addr, value)
-
-    # outputs (the state after the last edge the controllers were brought to)
-    @property
-    def lvelcmd(self) -> int:
-        return self.wheels.lvelcmd
-
-    @property
-    def rvelcmd(self) -> int:
-        return self.wheels.rvelcmd
-
-    @property
-    def lvel(self) -> int:
-        return self.wheels.lvel
-
-    @property
-    def rvel(self) -> int:
-        return self.wheels.rvel
-
-    @property
-    def lpwm(self) -> int:
-        return self.wheels.lpwm
-
-    @property
-    def rpwm(self) -> int:
-        return self.wheels.rpwm
-
-    @property
-    def sonaren(self) -> int:
-        return self.sonar.sonaren
-
-    @property
-    def sonar_sel(self) -> int:
-        return self.sonar.sel
-
-    @property
-    def sonar_phase(self) -> int:
-        return self.sonar.phase
-
-    @property
-    def sonar_active(self) -> bool:
-        return self.sonar.active
-
-    @property
-    def sonar_pings(self) -> int:
-        return self.sonar.pings
-
-
-_SEG_CHAR: dict[int, str] = {s: "0123456789ABCDEF"[i] for i, s in enumerate(SEG_FONT)}
-_SEG_CHAR[SEG_DARK] = " "
