@@ -21,7 +21,7 @@ from scomp import ROOT
 from scomp import devices as d
 from scomp.devices import Board, divider_phase
 from scomp.iss import Iss
-from tests.unit.test_devices import prog
+from tests.unit.board_programs import prog
 
 pytestmark = pytest.mark.simulator_required
 
@@ -262,7 +262,7 @@ T:      DW      0
 
 def test_cli_run_both_engines_with_board_and_seed(tmp_path, capsys):
     from tb.cli import main
-    from tests.unit.test_devices import EQUS
+    from tests.unit.board_programs import EQUS
     src = tmp_path / "p.asm"
     src.write_text("; board: seed-fixed\n" + EQUS + "        ORG 0\n" + LIVE)
     out = {}

@@ -20,30 +20,21 @@ from hypothesis import strategies as st
 from scomp import devices, isa
 from scomp.iss import Iss
 from tb.models import programs
+from tests.unit.board_programs import LoggedBus
 from tests.unit.iss_reference import Recorder, RefCpu, random_memory, state
 
 
-class LoggedBoard:
-    """A scomp.devices.Board on the bus, with every access logged."""
+def _board_bus() -> LoggedBus:
+    """A scomp.devices.Board on the bus (echoes set), every access logged."""
+    board = devices.Board(clk_hz=100_000, profile="seed", phase=123)
+    board.echo_ticks = [41, 38, 52, 0xFFFF, 38, 33, 116, 7]
+    return LoggedBus(board)
 
-    def __init__(self) -> None:
-        self.board = devices.Board(clk_hz=100_000, profile="seed", phase=123)
-        self.board.echo_ticks = [41, 38, 52, 0xFFFF, 38, 33, 116, 7]
-        self.log: list[tuple] = []
 
-    def io_read(self, addr: int, cycle: int) -> int:
-        v = self.board.io_read(addr, cycle)
-        self.log.append(("r", addr, cycle, v))
-        return v
-
-    def io_write(self, addr: int, value: int, cycle: int) -> None:
-        self.board.io_write(addr, value, cycle)
-        self.log.append(("w", addr, value, cycle))
-
-    def seen(self, edge: int) -> tuple:
-        """What the board shows after ``edge`` and its latches."""
-        b = self.board
-        return (repr(b.view(edge)), b.lvelcmd, b.rvelcmd, b.sonaren)
+def _seen(bus: LoggedBus, edge: int) -> tuple:
+    """What the board shows after ``edge`` and its controllers' latches."""
+    b = bus.board
+    return (repr(b.view(edge)), b.lvelcmd, b.rvelcmd, b.sonaren)
 
 
 def _boundaries(mem: list[int], io_factory, budget: int) -> list[tuple]:
@@ -149,7 +140,7 @@ def _board_program(rng: random.Random) -> list[int]:
     return mem
 
 
-def _board_reset(cpu, bus: LoggedBoard) -> None:
+def _board_reset(cpu, bus: LoggedBus) -> None:
     """KEY0 at this boundary, released at once (the engine's protocol:
     advance, reset, then the epoch of the first FETCH after it)."""
     last = cpu.cycles - 1 + bus.board.epoch
@@ -164,9 +155,9 @@ def _board_reset(cpu, bus: LoggedBoard) -> None:
 def test_with_the_board_step_and_slices_equal_the_reference(seed):
     rng = random.Random(seed)
     mem = _board_program(rng)
-    ref = RefCpu(mem, LoggedBoard())
-    stepped = Iss(mem, LoggedBoard())
-    fast = Iss(mem, LoggedBoard())
+    ref = RefCpu(mem, _board_bus())
+    stepped = Iss(mem, _board_bus())
+    fast = Iss(mem, _board_bus())
     for k in range(2500):
         ref.step()
         stepped.step()
@@ -175,7 +166,7 @@ def test_with_the_board_step_and_slices_equal_the_reference(seed):
             fast.run_until(ref.cycles)
             assert state(fast) == state(ref)
             edge = ref.cycles + ref.io.board.epoch
-            assert fast.io.seen(edge) == stepped.io.seen(edge) == ref.io.seen(edge)
+            assert _seen(fast.io, edge) == _seen(stepped.io, edge) == _seen(ref.io, edge)
             assert fast.io.log == stepped.io.log == ref.io.log
         if k in (700, 1800):
             fast.run_until(ref.cycles)
@@ -185,7 +176,7 @@ def test_with_the_board_step_and_slices_equal_the_reference(seed):
     assert state(fast) == state(ref)
     assert fast.io.log == stepped.io.log == ref.io.log
     edge = ref.cycles + ref.io.board.epoch
-    assert fast.io.seen(edge) == stepped.io.seen(edge) == ref.io.seen(edge)
+    assert _seen(fast.io, edge) == _seen(stepped.io, edge) == _seen(ref.io, edge)
 
 
 def test_bench_program_runs_and_reports():
