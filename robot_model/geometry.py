@@ -46,15 +46,7 @@ def ray_cast(origins: np.ndarray, dirs: np.ndarray, segs: np.ndarray,
     angle between the ray and the wall, which is ``cos`` of the angle of
     incidence against the wall's normal (1 = head-on, 0 = grazing).
     """
-    R = origins.shape[0]
-    if segs.shape[0] == 0:
-        return np.full(R, math.inf), np.zeros(R)
-    ax, ay = segs[:, 0], segs[:, 1]
-    ex, ey = segs[:, 2] - ax, segs[:, 3] - ay
-    dx, dy = dirs[:, 0:1], dirs[:, 1:2]                         # (R, 1)
-    wx = ax[None, :] - origins[:, 0:1]                          # (R, S)
-    wy = ay[None, :] - origins[:, 1:2]
-    return _nearest(R, dx, dy, wx, wy, ex, ey, max_t)
+    return _cast(origins[:, 0:1], origins[:, 1:2], dirs, segs, max_t)   # (R, 1): one origin a ray
 
 
 def fan_cast(px: float, py: float, dirs: np.ndarray, segs: np.ndarray,
@@ -66,15 +58,20 @@ def fan_cast(px: float, py: float, dirs: np.ndarray, segs: np.ndarray,
     per ray and segment), in fewer numpy operations: a ping is most of the plant's
     time, and the co-simulation steps the plant while GHDL simulates the step.
     """
+    return _cast(px, py, dirs, segs, max_t)            # scalars: the same for every ray
+
+
+def _cast(ox, oy, dirs: np.ndarray, segs: np.ndarray, max_t: float) -> tuple[np.ndarray, np.ndarray]:
+    """The nearest hits of the rays ``dirs`` from origins ``(ox, oy)``: columns
+    ``(R, 1)`` (an origin a ray: ``W`` is ``(R, S)``) or scalars (one origin:
+    ``W`` is ``(S,)``, computed once for every ray)."""
     R = dirs.shape[0]
     if segs.shape[0] == 0:
         return np.full(R, math.inf), np.zeros(R)
     ax, ay = segs[:, 0], segs[:, 1]
     ex, ey = segs[:, 2] - ax, segs[:, 3] - ay
     dx, dy = dirs[:, 0:1], dirs[:, 1:2]                         # (R, 1)
-    wx = ax - px                                                # (S,): the same for every ray
-    wy = ay - py
-    return _nearest(R, dx, dy, wx, wy, ex, ey, max_t)
+    return _nearest(R, dx, dy, ax - ox, ay - oy, ex, ey, max_t)
 
 
 def _orient(px, py, qx, qy, rx, ry):

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from scomp import mif
 from scomp.asm_program import Program
 from scomp.errors import UserError
 
@@ -45,7 +44,7 @@ def cli_asm(args) -> int:
     import sys
 
     from scomp.asm import assemble_file
-    from scomp.fileio import check_outputs
+    from scomp.fileio import atomic_write_all, check_outputs
 
     def file_arg(flag: str, text: str) -> Path:
         p = Path(text)
@@ -68,7 +67,7 @@ def cli_asm(args) -> int:
     prog = assemble_file(src, bool(getattr(args, "working_encoding", False)))
     for w in prog.warnings:
         print(w, file=sys.stderr)
-    mif.write_files_atomically({
+    atomic_write_all({
         out: prog.mif_text(),
         lst: format_listing(prog),
         sym: format_symbols(prog),

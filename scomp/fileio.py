@@ -7,7 +7,9 @@ The rules:
   naming both (:func:`check_outputs`);
 * **atomic**: a file is written under a temporary name in its own folder and
   renamed over the target only when complete, so a reader (or an interrupted
-  run) never sees half a file (:func:`atomic_write`, :class:`AtomicFile`);
+  run) never sees half a file (:func:`atomic_write`, :class:`AtomicFile`;
+  several files all or none: :func:`atomic_write_all`); this is the one
+  atomic writer of the project;
 * **normal permissions**: the new file gets ``0666 & ~umask`` like any file the
   user creates (``tempfile.mkstemp`` alone would leave it 0600);
 * **one run per folder**: :class:`FolderLock` holds an exclusive lock on a run
@@ -31,7 +33,8 @@ from typing import IO, Any, Iterable, Mapping
 
 from scomp.errors import UserError
 
-__all__ = ["file_mode", "same_file", "check_outputs", "atomic_write", "AtomicFile", "FolderLock",
+__all__ = ["file_mode", "same_file", "check_outputs", "atomic_write", "atomic_write_all", "AtomicFile",
+           "FolderLock",
            "ensure_folder", "os_error", "finite_json", "json_text", "strip_bom", "read_text",
            "read_toml"]
 
@@ -111,6 +114,10 @@ class AtomicFile:
         self.fh: IO | None = None
 
     def __enter__(self) -> IO:
+        return self.open()
+
+    def open(self) -> IO:
+        """Create the temporary file beside the target; its open file."""
         folder = self.path.parent if str(self.path.parent) else Path(".")
         try:
             is_dir = self.path.name in ("", ".", "..") or self.path.is_dir()
@@ -119,7 +126,7 @@ class AtomicFile:
         if is_dir:
             raise UserError(f"{self.path}: is a folder: give a file name")
         if not folder.is_dir():
-            raise UserError(f"{self.path}: folder {folder} does not exist")
+            raise UserError(f"{self.path}: cannot write: folder {folder} does not exist")
         try:
             fd, self.tmp = tempfile.mkstemp(prefix=f".{self.path.name[:200]}.", suffix=".tmp", dir=folder)
         except OSError as e:
@@ -133,22 +140,44 @@ class AtomicFile:
             raise
         return self.fh
 
-    def __exit__(self, exc_type, exc, tb) -> None:
-        assert self.fh is not None and self.tmp is not None
+    def close(self) -> None:
+        """Close the temporary file (its data written out)."""
+        assert self.fh is not None
         try:
             self.fh.close()
+        except OSError as e:                       # a full disk
+            raise os_error(self.path, e) from None
+
+    def commit(self) -> None:
+        """Rename the (closed) temporary file over the target."""
+        assert self.tmp is not None
+        try:
+            os.replace(self.tmp, self.path)
+        except OSError as e:
+            raise os_error(self.path, e) from None
+        self.tmp = None
+
+    def discard(self) -> None:
+        """Remove the temporary file, if it is still there."""
+        if self.fh is not None and not self.fh.closed:
+            try:
+                self.fh.close()
+            except OSError:
+                pass
+        if self.tmp is not None:
+            try:
+                os.unlink(self.tmp)
+            except OSError:
+                pass
+            self.tmp = None
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        try:
+            self.close()
             if exc_type is None:
-                try:
-                    os.replace(self.tmp, self.path)
-                except OSError as e:
-                    raise os_error(self.path, e) from None
-                self.tmp = None
+                self.commit()
         finally:
-            if self.tmp is not None:
-                try:
-                    os.unlink(self.tmp)
-                except OSError:
-                    pass
+            self.discard()
 
 
 def atomic_write(path: Path | str, data: str | bytes, *,
@@ -164,6 +193,28 @@ def atomic_write(path: Path | str, data: str | bytes, *,
             fh.write(data)
     except OSError as e:
         raise os_error(path, e) from None
+
+
+def atomic_write_all(files: Mapping[Path | str, str | bytes]) -> None:
+    """Write every file of ``files`` (path -> text or bytes) or none: each to
+    a temporary file beside it, then all renamed; refused (UserError) when
+    two paths are the same file, a folder is missing or a path is a folder."""
+    check_outputs({str(p): p for p in files})
+    staged: list[AtomicFile] = []
+    try:
+        for path, data in files.items():
+            f = AtomicFile(path, "wb" if isinstance(data, bytes) else "w")
+            staged.append(f)
+            try:
+                f.open().write(data)
+            except OSError as e:
+                raise os_error(path, e) from None
+            f.close()
+        for f in staged:
+            f.commit()
+    finally:
+        for f in staged:
+            f.discard()
 
 
 class FolderLock:

@@ -7,12 +7,11 @@ comparison, so the RTL and the Python table cannot drift apart.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 from scomp import ROOT, isa
+from scomp.fileio import atomic_write
 
 PKG_PATH = ROOT / "rtl" / "scomp_pkg.vhd"
 
@@ -71,14 +70,7 @@ def write(path: Path = PKG_PATH) -> bool:
     if path.exists() and path.read_text() == text:
         return False
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    atomic_write(path, text)
     return True
 
 

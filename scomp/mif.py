@@ -16,18 +16,17 @@ single addresses, ``[a..b]`` ranges, several data values after one address
 comments and ``%`` block comments.  Errors are :class:`UserError` naming
 the file and line.
 
-:func:`write_files_atomically` is the all-or-nothing file writer the
-toolchain uses (temp files beside the targets, then renames).
+:func:`write_files_atomically` is :func:`scomp.fileio.atomic_write_all`
+(several files all or none), under the name its callers import.
 """
 from __future__ import annotations
 
-import os
 import re
-import tempfile
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
 from scomp.errors import UserError
+from scomp.fileio import atomic_write_all as write_files_atomically  # the name callers import
 
 DEPTH = 1024
 WIDTH = 16
@@ -116,52 +115,6 @@ def read_mif_board(path: str | Path) -> str | None:
     """The board profile declared in the .mif at ``path`` (None if absent)."""
     text = _read(path)
     return parse_mif_board(text, str(path))
-
-
-def write_files_atomically(files: Mapping[str | Path, str]) -> None:
-    """Write every file or none: each to a temp file in its folder (normal
-    permissions, ``scomp.fileio.file_mode``), then all renamed.  UserError
-    (naming the file) if a folder is missing or not writable, or when two of
-    the paths are the same file."""
-    from scomp.fileio import check_outputs, file_mode, os_error
-    check_outputs({str(p): p for p in files})
-    for p in files:
-        try:
-            is_dir = Path(p).is_dir()
-        except OSError as e:                       # e.g. a name too long
-            raise os_error(p, e) from None
-        if is_dir:
-            raise UserError(f"{p}: is a folder: give a file name")
-    temps: list[tuple[str, Path]] = []
-    mode = file_mode()
-    try:
-        for path, text in files.items():
-            p = Path(path)
-            try:
-                fd, tmp = tempfile.mkstemp(prefix=f".{p.name[:200]}.", suffix=".tmp",
-                                           dir=p.parent if str(p.parent) else ".")
-            except OSError as e:
-                raise os_error(p, e) from None
-            temps.append((tmp, p))
-            os.fchmod(fd, mode)
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-                try:
-                    f.write(text)
-                    f.flush()
-                except OSError as e:                 # a full disk
-                    raise os_error(p, e) from None
-        for tmp, p in temps:
-            try:
-                os.replace(tmp, p)
-            except OSError as e:
-                raise os_error(p, e) from None
-        temps = []
-    finally:
-        for tmp, _ in temps:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
 
 
 def write_mif(path: str | Path, words: Sequence[int], used: Iterable[int] | None = None,

@@ -77,13 +77,17 @@ class SonarCtrl:
         init_before, sel_before = self.init, self.sel
         self.sonaren = 0
         self.alarm = 0
+        self._stop_ping()
+        self.sel = 0
+        if tick:
+            self._echo_edge(init_before, sel_before)
+
+    def _stop_ping(self) -> None:
+        """No ping in progress (KEY0, or SONAREN written 0)."""
         self.active = False
         self.phase = 0
         self.init = False
         self.captured = False
-        self.sel = 0
-        if tick:
-            self._echo_edge(init_before, sel_before)
 
     def write(self, reg: int, value: int) -> None:
         """An OUT to 0xA0+reg (reg may be the full address)."""
@@ -93,10 +97,7 @@ class SonarCtrl:
         elif reg == SONAR_EN:
             self.sonaren = value & 0xFF
             if self.sonaren == 0:             # abort the ping
-                self.active = False
-                self.phase = 0
-                self.init = False
-                self.captured = False
+                self._stop_ping()
 
     def read(self, reg: int) -> int:
         """An IN from 0xA0+reg (reg may be the full address)."""

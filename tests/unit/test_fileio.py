@@ -10,7 +10,8 @@ import textwrap
 import pytest
 
 from scomp.errors import UserError
-from scomp.fileio import AtomicFile, FolderLock, atomic_write, check_outputs, ensure_folder, file_mode
+from scomp.fileio import (AtomicFile, FolderLock, atomic_write, atomic_write_all, check_outputs, ensure_folder,
+                          file_mode)
 
 
 def test_atomic_write_gives_umask_permissions(tmp_path):
@@ -95,3 +96,24 @@ def test_folder_lock_refuses_a_second_process(tmp_path):
     # released: the next run may take it
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=30).stdout
     assert out.strip() == "got it"
+
+
+def test_atomic_write_all_is_all_or_nothing(tmp_path):
+    a = tmp_path / "a.txt"
+    with pytest.raises(UserError, match="cannot write"):
+        atomic_write_all({a: "A", tmp_path / "missing" / "b.txt": "B"})
+    assert list(tmp_path.iterdir()) == []
+    atomic_write_all({a: "A", tmp_path / "b.txt": "B"})
+    assert a.read_text() == "A" and (tmp_path / "b.txt").read_text() == "B"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
+    atomic_write_all({a: b"\x00bytes", tmp_path / "b.txt": "C"})
+    assert a.read_bytes() == b"\x00bytes" and (tmp_path / "b.txt").read_text() == "C"
+    with pytest.raises(UserError, match="same file"):
+        atomic_write_all({str(a): "X", f"{tmp_path}/./a.txt": "Y"})
+    assert a.read_bytes() == b"\x00bytes"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
+
+
+def test_mif_writer_is_the_fileio_one():
+    from scomp import mif
+    assert mif.write_files_atomically is atomic_write_all

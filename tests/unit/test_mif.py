@@ -4,7 +4,7 @@ from __future__ import annotations
 import pytest
 
 from scomp.errors import UserError
-from scomp.mif import format_mif, parse_mif, read_mif, write_files_atomically, write_mif
+from scomp.mif import format_mif, parse_mif, read_mif, write_mif
 
 HEAD = "DEPTH = 1024;\nWIDTH = 16;\nADDRESS_RADIX = HEX;\nDATA_RADIX = HEX;\nCONTENT\nBEGIN\n"
 
@@ -116,16 +116,6 @@ def test_errors_name_file_and_line(body, line, fragment):
 def test_read_missing_file(tmp_path):
     with pytest.raises(UserError, match="cannot read"):
         read_mif(tmp_path / "none.mif")
-
-
-def test_atomic_writer_all_or_nothing(tmp_path):
-    a = tmp_path / "a.txt"
-    with pytest.raises(UserError, match="cannot write"):
-        write_files_atomically({a: "A", tmp_path / "missing" / "b.txt": "B"})
-    assert list(tmp_path.iterdir()) == []
-    write_files_atomically({a: "A", tmp_path / "b.txt": "B"})
-    assert a.read_text() == "A" and (tmp_path / "b.txt").read_text() == "B"
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
 
 
 def test_smaller_depth_is_zero_filled_like_the_vhdl_reader():
