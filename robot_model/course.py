@@ -54,6 +54,10 @@ class Start:
     y_cm: float
     heading_deg: float
 
+    def outline_cm(self, body_cm: np.ndarray) -> np.ndarray:
+        """The robot's outline ``body_cm`` (robot frame, cm) placed at this pose."""
+        return transform(body_cm, self.x_cm, self.y_cm, math.radians(self.heading_deg))
+
 
 @dataclass(frozen=True)
 class Run:
@@ -129,6 +133,20 @@ class _Checker:
     def fail(self, key: str, msg: str) -> UserError:
         return UserError(f"{self.path}: {key}: {msg}")
 
+    def known_keys(self, prefix: str, table: dict, known: set[str]) -> None:
+        """Refuse a key of ``table`` that is not in ``known`` (named ``prefix + key``)."""
+        for k in table:
+            if k not in known:
+                raise self.fail(f"{prefix}{k}", f"unknown key (known: {', '.join(sorted(known))})")
+
+    def tables(self, raw: dict, name: str) -> list:
+        """The non-empty array of ``[[name]]`` tables."""
+        if name not in raw:
+            raise self.fail(name, f"missing key (at least one [[{name}]] table is needed)")
+        if not isinstance(raw[name], list) or not raw[name]:
+            raise self.fail(name, f"must be a non-empty array of [[{name}]] tables")
+        return raw[name]
+
     def number(self, key: str, v: Any, *, positive: bool = False, nonneg: bool = False) -> float:
         if not _is_num(v):
             raise self.fail(key, f"must be a number, not {type(v).__name__} {v!r}")
@@ -178,10 +196,7 @@ def load_course(name_or_path: str | Path, robot: RobotConfig | None = None) -> C
     c = _Checker(path)
     from scomp.fileio import read_toml
     raw = read_toml(path, "course file")                     # a UTF-8 BOM is allowed
-
-    for k in raw:
-        if k not in TOP_KEYS:
-            raise c.fail(k, f"unknown key (known: {', '.join(sorted(TOP_KEYS))})")
+    c.known_keys("", raw, TOP_KEYS)
     name = raw.get("name", path.stem)
     if not isinstance(name, str) or not name.strip():
         raise c.fail("name", f"must be a non-empty string, not {name!r}")
@@ -189,128 +204,147 @@ def load_course(name_or_path: str | Path, robot: RobotConfig | None = None) -> C
     if not isinstance(desc, str):
         raise c.fail("description", "must be a string")
     base = _defaults(c, "", raw, DEFAULTS)
+    walls = _Walls(c, c.tables(raw, "walls"))
+    runs = _Runs(c, walls, base, robot or load_robot())
+    for i, r in enumerate(c.tables(raw, "runs")):
+        runs.add(i, r)
+    return Course(path=path, name=name, description=desc, walls=tuple(walls.walls), runs=tuple(runs.runs),
+                  segment_wall=walls.seg_wall, **base)
 
-    # ---- walls
-    if "walls" not in raw:
-        raise c.fail("walls", "missing key (at least one [[walls]] table is needed)")
-    if not isinstance(raw["walls"], list) or not raw["walls"]:
-        raise c.fail("walls", "must be a non-empty array of [[walls]] tables")
-    walls: list[Wall] = []
-    ids: dict[str, int] = {}
-    for i, w in enumerate(raw["walls"]):
-        key = f"walls[{i}]"
-        if not isinstance(w, dict):
-            raise c.fail(key, "must be a table")
-        for k in w:
-            if k not in WALL_KEYS:
-                raise c.fail(f"{key}.{k}", f"unknown key (known: {', '.join(sorted(WALL_KEYS))})")
-        wid = w.get("id")
+
+class _Walls:
+    """The ``[[walls]]`` tables, checked: the walls, their ids, their segments."""
+
+    def __init__(self, c: _Checker, tables: list) -> None:
+        self.walls: list[Wall] = []
+        self.ids: dict[str, int] = {}
+        for i, w in enumerate(tables):
+            key = f"walls[{i}]"
+            if not isinstance(w, dict):
+                raise c.fail(key, "must be a table")
+            c.known_keys(f"{key}.", w, WALL_KEYS)
+            self.walls.append(Wall(index=i, id=self._id(c, key, w.get("id"), i),
+                                   points_cm=_points(c, key, w)))
+        self.seg_wall = np.concatenate([np.full(len(w.points_cm) - 1, w.index) for w in self.walls])
+        self.segs = np.vstack([w.segments_cm() for w in self.walls])
+        self.lo = self.segs.reshape(-1, 2).min(axis=0) - OFF_COURSE_MARGIN_CM
+        self.hi = self.segs.reshape(-1, 2).max(axis=0) + OFF_COURSE_MARGIN_CM
+
+    def _id(self, c: _Checker, key: str, wid: Any, i: int) -> str | None:
         if wid is not None:
             if not isinstance(wid, str) or not wid:
                 raise c.fail(f"{key}.id", f"must be a non-empty string, not {wid!r}")
-            if wid in ids:
-                raise c.fail(f"{key}.id", f"{wid!r} is already the id of walls[{ids[wid]}]")
-            ids[wid] = i
-        if "points_cm" not in w:
-            raise c.fail(f"{key}.points_cm", "missing key")
-        pts = w["points_cm"]
-        if not isinstance(pts, list) or len(pts) < 2:
-            raise c.fail(f"{key}.points_cm", "must be a list of at least 2 points [x, y]")
-        arr = []
-        for j, p in enumerate(pts):
-            if not (isinstance(p, list) and len(p) == 2 and all(_is_num(v) and abs(v) <= COORD_MAX_CM
-                                                                 for v in p)):
-                raise c.fail(f"{key}.points_cm[{j}]", f"must be a point [x, y] of two numbers (at most {COORD_MAX_CM:g} cm), not {p!r}")
-            if arr and arr[-1] == [float(p[0]), float(p[1])]:
-                raise c.fail(f"{key}.points_cm[{j}]", "repeats the point before it (zero-length segment)")
-            arr.append([float(p[0]), float(p[1])])
-        walls.append(Wall(index=i, id=wid, points_cm=np.array(arr)))
-    seg_wall = np.concatenate([np.full(len(w.points_cm) - 1, w.index) for w in walls])
-    segs = np.vstack([w.segments_cm() for w in walls])
+            if wid in self.ids:
+                raise c.fail(f"{key}.id", f"{wid!r} is already the id of walls[{self.ids[wid]}]")
+            self.ids[wid] = i
+        return wid
 
-    # ---- runs
-    if "runs" not in raw:
-        raise c.fail("runs", "missing key (at least one [[runs]] table is needed)")
-    if not isinstance(raw["runs"], list) or not raw["runs"]:
-        raise c.fail("runs", "must be a non-empty array of [[runs]] tables")
-    robot = robot or load_robot()
-    outline_cm = np.asarray(robot.body.outline_mm()) / 10.0
-    lo = segs.reshape(-1, 2).min(axis=0) - OFF_COURSE_MARGIN_CM
-    hi = segs.reshape(-1, 2).max(axis=0) + OFF_COURSE_MARGIN_CM
-    runs: list[Run] = []
-    names: dict[str, int] = {}
-    safe: dict[str, int] = {}
-    for i, r in enumerate(raw["runs"]):
+    def follow(self, c: _Checker, key: str, fol: Any) -> int:
+        """The index of the wall a run's ``follow`` names (an id or an index)."""
+        n = len(self.walls)
+        if isinstance(fol, bool) or not isinstance(fol, (str, int)):
+            raise c.fail(f"{key}.follow", f"must be a wall id (string) or a 0-based wall index, not {fol!r}")
+        if isinstance(fol, str):
+            if fol not in self.ids:
+                known = ", ".join(repr(k) for k in self.ids) or "none"
+                raise c.fail(f"{key}.follow", f"unknown wall {fol!r} (wall ids: {known}; "
+                             f"or a 0-based index 0..{n - 1})")
+            return self.ids[fol]
+        if not 0 <= fol < n:
+            raise c.fail(f"{key}.follow", f"unknown wall index {fol} (walls 0..{n - 1})")
+        return fol
+
+
+def _points(c: _Checker, key: str, w: dict) -> np.ndarray:
+    """A wall's ``points_cm``, checked: at least 2 points, finite, bounded, no repeats."""
+    if "points_cm" not in w:
+        raise c.fail(f"{key}.points_cm", "missing key")
+    pts = w["points_cm"]
+    if not isinstance(pts, list) or len(pts) < 2:
+        raise c.fail(f"{key}.points_cm", "must be a list of at least 2 points [x, y]")
+    arr: list[list[float]] = []
+    for j, p in enumerate(pts):
+        if not (isinstance(p, list) and len(p) == 2 and all(_is_num(v) and abs(v) <= COORD_MAX_CM
+                                                             for v in p)):
+            raise c.fail(f"{key}.points_cm[{j}]", f"must be a point [x, y] of two numbers (at most {COORD_MAX_CM:g} cm), not {p!r}")
+        if arr and arr[-1] == [float(p[0]), float(p[1])]:
+            raise c.fail(f"{key}.points_cm[{j}]", "repeats the point before it (zero-length segment)")
+        arr.append([float(p[0]), float(p[1])])
+    return np.array(arr)
+
+
+class _Runs:
+    """The ``[[runs]]`` tables, checked one by one against the walls and the robot."""
+
+    def __init__(self, c: _Checker, walls: _Walls, base: dict[str, float], robot: RobotConfig) -> None:
+        self.c, self.walls, self.base, self.robot = c, walls, base, robot
+        self.outline_cm = np.asarray(robot.body.outline_mm()) / 10.0
+        self.runs: list[Run] = []
+        self.names: dict[str, int] = {}
+        self.safe: dict[str, int] = {}
+
+    def add(self, i: int, r: Any) -> None:
+        c = self.c
         key = f"runs[{i}]"
         if not isinstance(r, dict):
             raise c.fail(key, "must be a table")
         rname = r.get("name")
         if isinstance(rname, str) and rname:
             key = f"runs[{i}] ({rname!r})"
-        for k in r:
-            if k not in RUN_KEYS:
-                raise c.fail(f"{key}.{k}", f"unknown key (known: {', '.join(sorted(RUN_KEYS))})")
+        c.known_keys(f"{key}.", r, RUN_KEYS)
         for k in ("name", "side", "follow", "start"):
             if k not in r:
                 raise c.fail(f"{key}.{k}", "missing key")
-        if not isinstance(rname, str) or not rname.strip():
-            raise c.fail(f"{key}.name", f"must be a non-empty string, not {rname!r}")
-        if rname in names:
-            raise c.fail(f"{key}.name", f"runs[{names[rname]}] has the same name")
-        names[rname] = i
-        sn = safe_name(rname)
-        if sn in safe:
-            raise c.fail(f"{key}.name", f"gives the same output folder {sn!r} as runs[{safe[sn]}]")
-        safe[sn] = i
+        self._name(key, i, rname)
         side = r["side"]
         if side not in SIDES:
             raise c.fail(f"{key}.side", f"must be \"left\" or \"right\", not {side!r}")
-        fol = r["follow"]
-        if isinstance(fol, bool) or not isinstance(fol, (str, int)):
-            raise c.fail(f"{key}.follow", f"must be a wall id (string) or a 0-based wall index, not {fol!r}")
-        if isinstance(fol, str):
-            if fol not in ids:
-                known = ", ".join(repr(k) for k in ids) or "none"
-                raise c.fail(f"{key}.follow", f"unknown wall {fol!r} (wall ids: {known}; "
-                             f"or a 0-based index 0..{len(walls) - 1})")
-            follow = ids[fol]
-        else:
-            if not 0 <= fol < len(walls):
-                raise c.fail(f"{key}.follow", f"unknown wall index {fol} (walls 0..{len(walls) - 1})")
-            follow = fol
-        st = r["start"]
-        if not isinstance(st, dict):
-            raise c.fail(f"{key}.start", "must be a table {x_cm, y_cm, heading_deg}")
-        for k in st:
-            if k not in START_KEYS:
-                raise c.fail(f"{key}.start.{k}", f"unknown key (known: {', '.join(sorted(START_KEYS))})")
-        for k in sorted(START_KEYS):
-            if k not in st:
-                raise c.fail(f"{key}.start.{k}", "missing key")
-        start = Start(*(c.number(f"{key}.start.{k}", st[k]) for k in ("x_cm", "y_cm", "heading_deg")))
-        if not (lo[0] <= start.x_cm <= hi[0] and lo[1] <= start.y_cm <= hi[1]):
-            raise c.fail(f"{key}.start", f"({start.x_cm:g}, {start.y_cm:g}) is off the course "
-                         f"(more than {OFF_COURSE_MARGIN_CM:g} cm outside the walls' bounding box "
-                         f"x {lo[0] + OFF_COURSE_MARGIN_CM:g}..{hi[0] - OFF_COURSE_MARGIN_CM:g}, "
-                         f"y {lo[1] + OFF_COURSE_MARGIN_CM:g}..{hi[1] - OFF_COURSE_MARGIN_CM:g})")
-        body = transform(outline_cm, start.x_cm, start.y_cm, math.radians(start.heading_deg))
-        hits = polygon_hits_walls(body, segs)
-        if hits.any():
-            w = walls[int(seg_wall[np.flatnonzero(hits)[0]])]
-            raise c.fail(f"{key}.start", f"the robot's body at ({start.x_cm:g}, {start.y_cm:g}, "
-                         f"{start.heading_deg:g} deg) touches wall {w.label!r} (it needs "
-                         f"{robot.body.width_cm / 2:g} cm each side of its centre, "
-                         f"{robot.body.front_cm:g} cm ahead and {robot.body.rear_cm:g} cm behind)")
+        follow = self.walls.follow(c, key, r["follow"])
+        start = self._start(key, r["start"])
         sw = r.get("switches")
         if sw is not None and (isinstance(sw, bool) or not isinstance(sw, int) or not 0 <= sw <= 0xFFFF):
             raise c.fail(f"{key}.switches", f"must be an integer 0..0xFFFF (SW15..SW0), not {sw!r}")
         di = r.get("di", 0)
         if isinstance(di, bool) or not isinstance(di, int) or not 0 <= di <= 0x7FF:
             raise c.fail(f"{key}.di", f"must be an integer 0..0x7FF (the 11 digital inputs), not {di!r}")
-        d = _defaults(c, f"{key}.", r, base)
-        runs.append(Run(index=i, name=rname, side=side, follow=follow, start=start, switches=sw, di=di,
-                        wall_distance_cm=d["wall_distance_cm"], tolerance_cm=d["tolerance_cm"],
-                        corner_margin_cm=d["corner_margin_cm"], time_limit_s=d["time_limit_s"]))
+        d = _defaults(c, f"{key}.", r, self.base)
+        self.runs.append(Run(index=i, name=rname, side=side, follow=follow, start=start, switches=sw, di=di,
+                             wall_distance_cm=d["wall_distance_cm"], tolerance_cm=d["tolerance_cm"],
+                             corner_margin_cm=d["corner_margin_cm"], time_limit_s=d["time_limit_s"]))
 
-    return Course(path=path, name=name, description=desc, walls=tuple(walls), runs=tuple(runs),
-                  segment_wall=seg_wall, **base)
+    def _name(self, key: str, i: int, rname: Any) -> None:
+        """A run's name: a non-empty string, unique, and unique as a folder name."""
+        c = self.c
+        if not isinstance(rname, str) or not rname.strip():
+            raise c.fail(f"{key}.name", f"must be a non-empty string, not {rname!r}")
+        if rname in self.names:
+            raise c.fail(f"{key}.name", f"runs[{self.names[rname]}] has the same name")
+        self.names[rname] = i
+        sn = safe_name(rname)
+        if sn in self.safe:
+            raise c.fail(f"{key}.name", f"gives the same output folder {sn!r} as runs[{self.safe[sn]}]")
+        self.safe[sn] = i
+
+    def _start(self, key: str, st: Any) -> Start:
+        """A run's start pose: on the course, the robot's body clear of every wall."""
+        c, walls, body = self.c, self.walls, self.robot.body
+        if not isinstance(st, dict):
+            raise c.fail(f"{key}.start", "must be a table {x_cm, y_cm, heading_deg}")
+        c.known_keys(f"{key}.start.", st, START_KEYS)
+        for k in sorted(START_KEYS):
+            if k not in st:
+                raise c.fail(f"{key}.start.{k}", "missing key")
+        start = Start(*(c.number(f"{key}.start.{k}", st[k]) for k in ("x_cm", "y_cm", "heading_deg")))
+        lo, hi, m = walls.lo, walls.hi, OFF_COURSE_MARGIN_CM
+        if not (lo[0] <= start.x_cm <= hi[0] and lo[1] <= start.y_cm <= hi[1]):
+            raise c.fail(f"{key}.start", f"({start.x_cm:g}, {start.y_cm:g}) is off the course "
+                         f"(more than {m:g} cm outside the walls' bounding box "
+                         f"x {lo[0] + m:g}..{hi[0] - m:g}, y {lo[1] + m:g}..{hi[1] - m:g})")
+        hits = polygon_hits_walls(start.outline_cm(self.outline_cm), walls.segs)
+        if hits.any():
+            w = walls.walls[int(walls.seg_wall[np.flatnonzero(hits)[0]])]
+            raise c.fail(f"{key}.start", f"the robot's body at ({start.x_cm:g}, {start.y_cm:g}, "
+                         f"{start.heading_deg:g} deg) touches wall {w.label!r} (it needs "
+                         f"{body.width_cm / 2:g} cm each side of its centre, "
+                         f"{body.front_cm:g} cm ahead and {body.rear_cm:g} cm behind)")
+        return start
