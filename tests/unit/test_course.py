@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import math
-import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +11,7 @@ from robot_model.config import load_robot
 from robot_model.course import COURSES_DIR, course_path, load_course, safe_name
 from robot_model.geometry import polygon_hits_walls, transform
 from scomp.errors import UserError
+from tests.helpers import DELETE, edit, write_course
 
 SHIPPED = sorted(p.stem for p in COURSES_DIR.glob("*.toml"))
 CFG = load_robot()
@@ -81,91 +81,82 @@ def test_every_run_starts_20cm_from_its_wall_and_clear(name):
         assert not polygon_hits_walls(body, segs).any()
 
 
-def write(tmp_path: Path, text: str, name: str = "c.toml") -> Path:
-    p = tmp_path / name
-    p.write_text(textwrap.dedent(text))
-    return p
+GOOD = {
+    "name": "t",
+    "walls": [{"id": "A", "points_cm": [[0, 0], [200, 0], [200, -200]]},
+              {"points_cm": [[-100, 100], [300, 100]]}],
+    "runs": [{"name": "R", "side": "right", "follow": "A",
+              "start": {"x_cm": 20, "y_cm": 30, "heading_deg": 0}}],
+}
+RUN = ("runs", 0)
+R = "runs[0] ('R')"
 
 
-GOOD = """\
-    name = "t"
-    [[walls]]
-    id = "A"
-    points_cm = [[0, 0], [200, 0], [200, -200]]
-    [[walls]]
-    points_cm = [[-100, 100], [300, 100]]
-    [[runs]]
-    name = "R"
-    side = "right"
-    follow = "A"
-    start = { x_cm = 20, y_cm = 30, heading_deg = 0 }
-    """
+def good(*changes: tuple) -> dict:
+    """GOOD with ``(path, value)`` changes (``path`` below the course)."""
+    out = GOOD
+    for path, value in changes:
+        out = edit(out, path, value)
+    return out
 
 
 def test_defaults_and_overrides(tmp_path):
-    c = load_course(write(tmp_path, GOOD))
+    c = load_course(write_course(tmp_path, GOOD))
     r = c.runs[0]
     assert (r.wall_distance_cm, r.tolerance_cm, r.corner_margin_cm, r.time_limit_s) == (20, 5, 30, 300)
     assert r.switches is None and r.follow == 0 and c.description == ""
-    c = load_course(write(tmp_path, GOOD.replace('    name = "R"', '    name = "R"\n    tolerance_cm = 2\n'
-                                                 '    time_limit_s = 60\n    switches = 0x0420')
-                          .replace('name = "t"', 'name = "t"\ncorner_margin_cm = 10')))
+    c = load_course(write_course(tmp_path, good((RUN + ("tolerance_cm",), 2), (RUN + ("time_limit_s",), 60),
+                                                (RUN + ("switches",), 0x0420), (("corner_margin_cm",), 10))))
     r = c.runs[0]
     assert (r.wall_distance_cm, r.tolerance_cm, r.corner_margin_cm, r.time_limit_s) == (20, 2, 10, 60)
     assert r.switches == 0x420 and c.corner_margin_cm == 10
 
 
 def test_follow_by_index_and_name_defaults_to_stem(tmp_path):
-    text = GOOD.replace('follow = "A"', "follow = 1").replace('y_cm = 30', 'y_cm = 70').replace('name = "t"\n', '')
-    c = load_course(write(tmp_path, text, "my course.toml"))
+    course = good((RUN + ("follow",), 1), (RUN + ("start", "y_cm"), 70), (("name",), DELETE))
+    c = load_course(write_course(tmp_path, course, "my course.toml"))
     assert c.runs[0].follow == 1 and c.name == "my course" and c.safe_name == "my_course"
     assert c.walls[1].id is None and c.walls[1].label == "#1"
     assert list(c.segment_wall) == [0, 0, 1]
 
 
+def _renamed(course: dict, wall: int, old: str, new: str) -> dict:
+    out = edit(course, ("walls", wall, new), course["walls"][wall][old])
+    return edit(out, ("walls", wall, old), DELETE)
+
+
 BAD = [
-    # (replace, with, the key the message must name)
-    ('id = "A"\n    points_cm = [[0, 0], [200, 0], [200, -200]]', 'id = "A"\n    points_cm = [[0, 0]]',
-     "walls[0].points_cm"),
-    ('points_cm = [[-100, 100], [300, 100]]', 'points_cm = [[-100, 100], [300, "x"]]', "walls[1].points_cm[1]"),
-    ('points_cm = [[-100, 100], [300, 100]]', 'points_cm = [[-100, 100], [-100, 100]]', "walls[1].points_cm[1]"),
-    ('points_cm = [[-100, 100], [300, 100]]', 'pts = [[-100, 100], [300, 100]]', "walls[1].pts"),
-    ('follow = "A"', 'follow = "Z"', 'runs[0] (\'R\').follow'),
-    ('follow = "A"', 'follow = 5', "runs[0] ('R').follow"),
-    ('follow = "A"', 'follow = true', "runs[0] ('R').follow"),
-    ('follow = "A"\n', '', "runs[0] ('R').follow"),
-    ('side = "right"', 'side = "up"', "runs[0] ('R').side"),
-    ('start = { x_cm = 20, y_cm = 30, heading_deg = 0 }', 'start = { x_cm = 20, y_cm = 10, heading_deg = 0 }',
-     "runs[0] ('R').start"),                                                    # body touches wall A
-    ('start = { x_cm = 20, y_cm = 30, heading_deg = 0 }', 'start = { x_cm = 20, y_cm = 16, heading_deg = 90 }',
-     "runs[0] ('R').start"),                                       # clear at 0 deg, turned it touches
-    ('start = { x_cm = 20, y_cm = 30, heading_deg = 0 }', 'start = { x_cm = 900, y_cm = 30, heading_deg = 0 }',
-     "runs[0] ('R').start"),                                                    # off the course
-    ('start = { x_cm = 20, y_cm = 30, heading_deg = 0 }', 'start = { x_cm = 20, y_cm = 30 }',
-     "runs[0] ('R').start.heading_deg"),
-    ('start = { x_cm = 20, y_cm = 30, heading_deg = 0 }', 'start = { x_cm = 20, y_cm = 30, heading_deg = 0, z = 1 }',
-     "runs[0] ('R').start.z"),
-    ('start = { x_cm = 20, y_cm = 30, heading_deg = 0 }', 'start = { x_cm = "20", y_cm = 30, heading_deg = 0 }',
-     "runs[0] ('R').start.x_cm"),
-    ('name = "t"', 'name = "t"\nwall_distance_cm = "20"', "wall_distance_cm"),
-    ('name = "t"', 'name = "t"\ntolerance_cm = -5', "tolerance_cm"),
-    ('name = "t"', 'name = "t"\ncolour = "red"', "colour"),
-    ('    name = "R"', '    name = "R"\n    speed = 3', "runs[0] ('R').speed"),
-    ('    name = "R"', '    name = "R"\n    switches = 0x10000', "runs[0] ('R').switches"),
-    ('    name = "R"', '    name = "R"\n    time_limit_s = 0', "runs[0] ('R').time_limit_s"),
-    ('    name = "R"\n', '', "runs[0].name"),
-    ('[[walls]]\n    points_cm = [[-100, 100], [300, 100]]', '[[walls]]\n    id = "A"\n    points_cm = [[-100, 100], [300, 100]]',
-     "walls[1].id"),
+    # (the course, the key the message must name)
+    (good((("walls", 0, "points_cm"), [[0, 0]])), "walls[0].points_cm"),
+    (good((("walls", 1, "points_cm"), [[-100, 100], [300, "x"]])), "walls[1].points_cm[1]"),
+    (good((("walls", 1, "points_cm"), [[-100, 100], [-100, 100]])), "walls[1].points_cm[1]"),
+    (_renamed(GOOD, 1, "points_cm", "pts"), "walls[1].pts"),
+    (good((RUN + ("follow",), "Z")), f"{R}.follow"),
+    (good((RUN + ("follow",), 5)), f"{R}.follow"),
+    (good((RUN + ("follow",), True)), f"{R}.follow"),
+    (good((RUN + ("follow",), DELETE)), f"{R}.follow"),
+    (good((RUN + ("side",), "up")), f"{R}.side"),
+    (good((RUN + ("start", "y_cm"), 10)), f"{R}.start"),                        # body touches wall A
+    (good((RUN + ("start", "y_cm"), 16), (RUN + ("start", "heading_deg"), 90)),
+     f"{R}.start"),                                                # clear at 0 deg, turned it touches
+    (good((RUN + ("start", "x_cm"), 900)), f"{R}.start"),                       # off the course
+    (good((RUN + ("start", "heading_deg"), DELETE)), f"{R}.start.heading_deg"),
+    (good((RUN + ("start", "z"), 1)), f"{R}.start.z"),
+    (good((RUN + ("start", "x_cm"), "20")), f"{R}.start.x_cm"),
+    (good((("wall_distance_cm",), "20")), "wall_distance_cm"),
+    (good((("tolerance_cm",), -5)), "tolerance_cm"),
+    (good((("colour",), "red")), "colour"),
+    (good((RUN + ("speed",), 3)), f"{R}.speed"),
+    (good((RUN + ("switches",), 0x10000)), f"{R}.switches"),
+    (good((RUN + ("time_limit_s",), 0)), f"{R}.time_limit_s"),
+    (good((RUN + ("name",), DELETE)), "runs[0].name"),
+    (good((("walls", 1, "id"), "A")), "walls[1].id"),
 ]
 
 
-@pytest.mark.parametrize("old,new,key", BAD)
-def test_bad_course_names_file_and_key(tmp_path, old, new, key):
-    text = textwrap.dedent(GOOD)
-    old = "\n".join(line.strip() for line in old.split("\n"))
-    new = "\n".join(line.strip() for line in new.split("\n"))
-    assert old in text, old
-    p = write(tmp_path, text.replace(old, new, 1))
+@pytest.mark.parametrize("course,key", BAD)
+def test_bad_course_names_file_and_key(tmp_path, course, key):
+    p = write_course(tmp_path, course)
     with pytest.raises(UserError) as e:
         load_course(p)
     msg = str(e.value)
@@ -173,8 +164,8 @@ def test_bad_course_names_file_and_key(tmp_path, old, new, key):
 
 
 def test_start_clearance_depends_on_heading(tmp_path):
-    ok = textwrap.dedent(GOOD).replace("y_cm = 30", "y_cm = 16")
-    assert load_course(write(tmp_path, ok)).runs[0].start.y_cm == 16
+    ok = good((RUN + ("start", "y_cm"), 16))
+    assert load_course(write_course(tmp_path, ok)).runs[0].start.y_cm == 16
 
 
 def test_missing_sections_and_duplicates(tmp_path):
@@ -183,12 +174,18 @@ def test_missing_sections_and_duplicates(tmp_path):
                       ('walls = 3\n', "walls")]:
         with pytest.raises(UserError, match=key):
             load_course(write(tmp_path, text))
-    two = textwrap.dedent(GOOD) + textwrap.dedent(GOOD[GOOD.index("    [[runs]]"):])
+    two = good((("runs", 1), GOOD["runs"][0]))                 # a second run, the same
     with pytest.raises(UserError, match=r"runs\[1\] \('R'\).name: runs\[0\] has the same name"):
-        load_course(write(tmp_path, two))
-    clash = two.replace('name = "R"', 'name = "R/1"', 1).replace('name = "R"', 'name = "R 1"', 1)
+        load_course(write_course(tmp_path, two))
+    clash = edit(edit(two, ("runs", 0, "name"), "R/1"), ("runs", 1, "name"), "R 1")
     with pytest.raises(UserError, match="same output folder"):
-        load_course(write(tmp_path, clash))
+        load_course(write_course(tmp_path, clash))
+
+
+def write(tmp_path: Path, text: str, name: str = "c.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
 
 
 def test_toml_syntax_error_names_the_file(tmp_path):
@@ -199,7 +196,7 @@ def test_toml_syntax_error_names_the_file(tmp_path):
 
 def test_course_path_resolution(tmp_path):
     assert course_path("demo") == COURSES_DIR / "demo.toml"
-    p = write(tmp_path, GOOD)
+    p = write_course(tmp_path, GOOD)
     assert course_path(str(p)) == p
     with pytest.raises(UserError, match="no course named 'nosuch'.*demo"):
         course_path("nosuch")
@@ -223,14 +220,14 @@ def test_safe_names():
 def test_optional_di_key(tmp_path):
     """The run key di: the robot's 11 digital inputs, default 0, on the board's inputs."""
     from tb.cosim.session import CosimSession
-    assert load_course(write(tmp_path, GOOD)).runs[0].di == 0
-    c = load_course(write(tmp_path, GOOD.replace('    name = "R"', '    name = "R"\n    di = 0x7FF')))
+    assert load_course(write_course(tmp_path, GOOD)).runs[0].di == 0
+    c = load_course(write_course(tmp_path, good((RUN + ("di",), 0x7FF))))
     assert c.runs[0].di == 0x7FF
     s = CosimSession(c, None, firmware="fw", out_dir=tmp_path / "o", progress=False)
     assert s.inputs().di == 0x7FF
     s = CosimSession(c, None, firmware="fw", out_dir=tmp_path / "o", progress=False, di=5)
     assert s.inputs().di == 5
-    for bad in ("0x800", "-1", '"high"', "true"):
+    for bad in (0x800, -1, "high", True):
         with pytest.raises(UserError) as e:
-            load_course(write(tmp_path, GOOD.replace('    name = "R"', f'    name = "R"\n    di = {bad}')))
+            load_course(write_course(tmp_path, good((RUN + ("di",), bad))))
         assert "c.toml" in str(e.value) and ".di:" in str(e.value)

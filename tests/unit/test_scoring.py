@@ -3,49 +3,34 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from robot_model.course import load_course
 from robot_model.scoring import Scorer
+from tests.helpers import edit, write_course
 
 SONAR5 = (7.6, -10.0)        # the right side sonar in the robot frame (cm)
 SONAR0 = (7.6, 10.0)
 DT = 0.005
 
-COURSE = """\
-name = "synthetic"
-[[walls]]
-id = "A"
-points_cm = [[0, 0], [200, 0], [200, -200]]
-[[walls]]
-id = "I"
-points_cm = [[0, 500], [200, 500], [200, 700]]
-[[runs]]
-name = "outside"
-side = "right"
-follow = "A"
-start = { x_cm = 10, y_cm = 30, heading_deg = 0 }
-[[runs]]
-name = "inside"
-side = "right"
-follow = "I"
-start = { x_cm = 10, y_cm = 530, heading_deg = 0 }
-[[runs]]
-name = "left"
-side = "left"
-follow = "A"
-start = { x_cm = 10, y_cm = -30, heading_deg = 0 }
-"""
+def _run(name: str, side: str, follow: str, x: float, y: float) -> dict:
+    return {"name": name, "side": side, "follow": follow, "start": {"x_cm": x, "y_cm": y, "heading_deg": 0}}
+
+
+COURSE = {
+    "name": "synthetic",
+    "walls": [{"id": "A", "points_cm": [[0, 0], [200, 0], [200, -200]]},
+              {"id": "I", "points_cm": [[0, 500], [200, 500], [200, 700]]}],
+    "runs": [_run("outside", "right", "A", 10, 30), _run("inside", "right", "I", 10, 530),
+             _run("left", "left", "A", 10, -30)],
+}
 
 
 @pytest.fixture(scope="module")
 def course(tmp_path_factory) -> object:
-    p = Path(tmp_path_factory.mktemp("c")) / "synthetic.toml"
-    p.write_text(COURSE)
-    return load_course(p)
+    return load_course(write_course(tmp_path_factory.mktemp("c"), COURSE, "synthetic.toml"))
 
 
 def outside_path(offset: float = 30.0, v: float = 10.0) -> list[tuple[float, float, float]]:
@@ -177,10 +162,7 @@ def test_stall_also_when_it_never_moves(course):
 
 
 def test_timeout(course, tmp_path):
-    text = COURSE.replace('name = "outside"', 'name = "outside"\ntime_limit_s = 12')
-    p = tmp_path / "t.toml"
-    p.write_text(text)
-    c = load_course(p)
+    c = load_course(write_course(tmp_path, edit(COURSE, ("runs", 0, "time_limit_s"), 12), "t.toml"))
     sc = score(c, "outside", outside_path(v=5.0))        # progressing, but too slowly
     assert sc.outcome == "timeout" and sc.t_end == pytest.approx(12.0, abs=DT)
     assert sc.time_s == pytest.approx(11.0, abs=DT)
@@ -217,24 +199,16 @@ def test_result_keys_match_the_spec(course, tmp_path):
     assert isinstance(r["time_s"], float) and isinstance(r["cycles"], int)
 
 
-U_COURSE = """\
-name = "notch"
-[[walls]]
-id = "U"
-points_cm = [[0, 0], [100, 0], [100, -30], [140, -30], [140, 0], [300, 0]]
-[[runs]]
-name = "right"
-side = "right"
-follow = "U"
-start = { x_cm = 10, y_cm = 30, heading_deg = 0 }
-"""
+U_COURSE = {
+    "name": "notch",
+    "walls": [{"id": "U", "points_cm": [[0, 0], [100, 0], [100, -30], [140, -30], [140, 0], [300, 0]]}],
+    "runs": [_run("right", "right", "U", 10, 30)],
+}
 
 
 @pytest.fixture(scope="module")
 def notch(tmp_path_factory) -> object:
-    p = Path(tmp_path_factory.mktemp("u")) / "notch.toml"
-    p.write_text(U_COURSE)
-    return load_course(p)
+    return load_course(write_course(tmp_path_factory.mktemp("u"), U_COURSE, "notch.toml"))
 
 
 def _polyline(pts, step=0.05):
