@@ -28,6 +28,9 @@ INTEG_MAX = 1024
 SONAR_RAW0, SONAR_DIST0, SONAR_ALARM, SONAR_ECHO, SONAR_EN = 0x00, 0x08, 0x10, 0x11, 0x12
 LPOSLOW, LPOSHIGH, LVEL, LVELCMD = 0x0, 0x1, 0x2, 0x3
 RPOSLOW, RPOSHIGH, RVEL, RVELCMD = 0x8, 0x9, 0xA, 0xB
+#: the registers an OUT writes: register -> (attribute, mask)
+_SONAR_WRITES = {SONAR_ALARM: ("alarm", 0xFFFF), SONAR_EN: ("sonaren", 0xFF)}
+_WHEEL_WRITES = {LVELCMD: ("lvelcmd", 0xFFFF), RVELCMD: ("rvelcmd", 0xFFFF)}
 
 
 def _next_enabled(mask: int, cur: int) -> int:
@@ -42,6 +45,18 @@ def _next_enabled(mask: int, cur: int) -> int:
 def _s16(x: int) -> int:
     x &= 0xFFFF
     return x - 0x10000 if x & 0x8000 else x
+
+
+def latch(ctrl: object, registers: dict[int, tuple[str, int]], reg: int, value: int) -> str | None:
+    """An OUT to one of a controller's registers: ``registers`` maps a
+    register to (attribute, mask); the attribute written, or None when
+    ``reg`` is not one of them (the write is ignored)."""
+    entry = registers.get(reg)
+    if entry is None:
+        return None
+    name, mask = entry
+    setattr(ctrl, name, value & mask)
+    return name
 
 
 class SonarCtrl:
@@ -91,13 +106,8 @@ class SonarCtrl:
 
     def write(self, reg: int, value: int) -> None:
         """An OUT to 0xA0+reg (reg may be the full address)."""
-        reg &= 0x1F
-        if reg == SONAR_ALARM:
-            self.alarm = value & 0xFFFF
-        elif reg == SONAR_EN:
-            self.sonaren = value & 0xFF
-            if self.sonaren == 0:             # abort the ping
-                self._stop_ping()
+        if latch(self, _SONAR_WRITES, reg & 0x1F, value) == "sonaren" and self.sonaren == 0:
+            self._stop_ping()                 # SONAREN = 0 aborts the ping
 
     def read(self, reg: int) -> int:
         """An IN from 0xA0+reg (reg may be the full address)."""
@@ -293,28 +303,31 @@ class Wheels:
         self.right.step(self.rvelcmd, self.rvel)
 
     def write(self, reg: int, value: int) -> None:
-        reg &= 0xF
-        if reg == LVELCMD:
-            self.lvelcmd = value & 0xFFFF
-        elif reg == RVELCMD:
-            self.rvelcmd = value & 0xFFFF
+        """An OUT to 0x80+reg (reg may be the full address)."""
+        latch(self, _WHEEL_WRITES, reg & 0xF, value)
 
     def read(self, reg: int, lcount: int, rcount: int) -> int:
         """An IN from 0x80+reg (reg may be the full address); LPOS/RPOS are live."""
         reg &= 0xF
-        if reg == LPOSLOW:
-            return (lcount - self.loffset) & 0xFFFF
-        if reg == LPOSHIGH:
-            return ((lcount - self.loffset) & 0xFFFFFFFF) >> 16
-        if reg == LVEL:
-            return self.lvel & 0xFFFF
-        if reg == RPOSLOW:
-            return (rcount - self.roffset) & 0xFFFF
-        if reg == RPOSHIGH:
-            return ((rcount - self.roffset) & 0xFFFFFFFF) >> 16
-        if reg == RVEL:
-            return self.rvel & 0xFFFF
-        return 0
+        if reg < RPOSLOW:
+            return _wheel_read(reg, lcount - self.loffset, self.lvel)
+        return _wheel_read(reg - RPOSLOW, rcount - self.roffset, self.rvel)
+
+
+# the right wheel's registers are the left's, 8 higher
+assert (RPOSLOW, RPOSHIGH, RVEL, RVELCMD) == tuple(r + RPOSLOW for r in (LPOSLOW, LPOSHIGH, LVEL, LVELCMD))
+
+
+def _wheel_read(reg: int, position: int, vel: int) -> int:
+    """An IN from one wheel's registers (numbered as the left's): the 32-bit
+    position's low and high words, the velocity; the others read 0."""
+    if reg == LPOSLOW:
+        return position & 0xFFFF
+    if reg == LPOSHIGH:
+        return (position & 0xFFFFFFFF) >> 16
+    if reg == LVEL:
+        return vel & 0xFFFF
+    return 0
 
 
 def _vel(now: int, prev: int) -> int:

@@ -1,11 +1,14 @@
 """Quartus .mif writing and reading."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from scomp.errors import UserError
 from scomp.mif import format_mif, parse_mif, read_mif, write_mif
 
+FIXTURES = Path(__file__).parent / "fixtures"
 HEAD = "DEPTH = 1024;\nWIDTH = 16;\nADDRESS_RADIX = HEX;\nDATA_RADIX = HEX;\nCONTENT\nBEGIN\n"
 
 
@@ -13,24 +16,8 @@ def test_format_exact_layout():
     words = [0] * 1024
     words[0], words[0x3FF] = 0x4803, 0xBEEF
     text = format_mif(words, {0, 0x3FF, 5}, {0: "Start: IN XIO", 5: "NOP"})
-    assert text.splitlines() == [
-        "-- Altera Memory Initialization File (MIF)",
-        "",
-        "DEPTH = 1024;",
-        "WIDTH = 16;",
-        "",
-        "ADDRESS_RADIX = HEX;",
-        "DATA_RADIX = HEX;",
-        "",
-        "CONTENT",
-        "  BEGIN",
-        "    [000..3FF] : 0000;  -- Default to NOP",
-        "",
-        "           000 : 4803;  -- Start: IN XIO",
-        "           005 : 0000;  -- NOP",
-        "           3FF : BEEF;",
-        "  END;",
-    ]
+    # written by hand in SCASM's layout (tests/unit/fixtures/format_layout.mif)
+    assert text.splitlines() == (FIXTURES / "format_layout.mif").read_text().splitlines()
     with_board = format_mif(words, {0}, board="seed-fixed").splitlines()
     assert with_board[:3] == ["-- Altera Memory Initialization File (MIF)", "-- board: seed-fixed", ""]
 
