@@ -238,7 +238,8 @@ class Iss:
             n += 1
         self.pc = pc & 1023
         self.ac = ac
-        self.xreg, self.yreg, self.lo, self.hi, self.remai = regs
+        for name, value in zip(REGISTERS, regs):
+            setattr(self, name, value)
         self.cycles = cyc
         self.instructions = n
         self.halted = halted
