@@ -21,9 +21,6 @@ def I(name: str, operand: int = 0) -> int:  # noqa: E743 - reads like the source
     return isa.encode(isa.BY_NAME[name].code, operand)
 
 
-HALT_AT = 0x3F0
-
-
 def image(*words: int, data: dict[int, int] | None = None) -> list[int]:
     """Words from address 0, then a JUMP-to-self halt; ``data`` at fixed addresses."""
     mem = [0] * 1024
