@@ -49,7 +49,7 @@ def run_session_rtl(session, mif_path: Path, profile: str = "seed") -> dict:
     session.out_dir = out_dir  # the simulator runs in the build folder
     out_dir.mkdir(parents=True, exist_ok=True)
     fmt = wv.wave_format(session.waves)
-    for old in ("rtl.fst", "rtl.vcd", "waves.gtkw"):       # no waves of an earlier run left beside this one's
+    for old in ("rtl.fst", "rtl.vcd", "waves.gtkw", "plant.vcd", "cosim.vcd"):   # no earlier waves beside these
         (out_dir / old).unlink(missing_ok=True)
     dump = wave_opt = None
     if fmt:

@@ -103,7 +103,7 @@ async def cosim(dut):
 async def _cosim(dut):
     cfg = json.loads(os.environ["SCOMP_COSIM"])
     step_ns, view_every = int(cfg["step_ns"]), int(cfg["view_every"])
-    public = os.environ.get("SCOMP_COSIM_PUBLIC") == "1"      # measuring the public route
+    public = os.environ.get("SCOMP_COSIM_PUBLIC") == "1"      # cocotb's public API only (gpi.py: why not by default)
     reader, writer = (_public_reader, _public_writer) if public else (gpi.reader, gpi.writer)
     probe = _Writes(dut, PLANT_PORTS, writer) if cfg.get("probe") else None
     link = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -160,4 +160,7 @@ async def _cosim(dut):
             steps = gpi.PlantSteps(step_ns, step)
             await steps
             steps.result()
+        # into ghdl.log: the simulator process's CPU time (GHDL and cocotb), docs/waves.md's figure
+        print(f"co-simulation: {state['step']} steps, simulator CPU {time.process_time():.2f} s, "
+              f"loop wall {state['wall']:.2f} s", flush=True)
         send(from_sim.pack(END, *([0] * (len(_OUTPUT_PORTS) - 2))) + END_INFO.pack(state["sim_ns"], state["wall"]))

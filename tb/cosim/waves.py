@@ -32,9 +32,13 @@ PLANT_PORTS = ("plant_x_mm_i", "plant_y_mm_i", "plant_heading_cdeg_i", "plant_vl
                *(f"plant_dist{i}_mm_i" for i in range(8)), "plant_section_i", "plant_side_mm_i")
 
 #: (group title, signals, the dumps that hold the group: "sim" the co-simulation, "run"
-#: ``scomp run``): paths below board_sim ("board/io_addr" is inside the instance). The
-#: clock is in no dump (two changes a cycle); SCOMP's state and FETCH change every clock,
-#: most of a co-simulation's VCD (measured: docs/waves.md), so only ``scomp run`` has them.
+#: ``scomp run``): paths below board_sim ("board/io_addr" is inside the instance).
+#: GHDL checks every bit of every dumped signal at every simulation cycle (two a clock),
+#: so what changes every clock or is wide and says little costs the most (measured:
+#: docs/waves.md): the clock is in no dump; SCOMP's state and FETCH (every clock), the
+#: LCD's text (2 x 128 bits) and the run counters (valid only when a run is done) are
+#: only in ``scomp run``'s; the echo delays (8 x 16 bits) in none: the plant's
+#: ``plant_dist*_mm_i`` show each ping's reading.
 WAVE_GROUPS: tuple[tuple[str, tuple[str, ...], frozenset[str]], ...] = (
     ("Robot (the plant)", PLANT_PORTS, frozenset({"sim"})),
     ("CPU", ("rstn_o", "pc_o", "ac_o", "ir_o", "halt_o"), frozenset({"sim", "run"})),
@@ -44,10 +48,10 @@ WAVE_GROUPS: tuple[tuple[str, tuple[str, ...], frozenset[str]], ...] = (
     ("Wheels", ("lvelcmd_o", "rvelcmd_o", "lvel_o", "rvel_o", "lpwm_duty_o", "lpwm_dir_o",
                 "rpwm_duty_o", "rpwm_dir_o", "lcount_i", "rcount_i"), frozenset({"sim", "run"})),
     ("Sonar", ("sonaren_o", "sonar_sel_o", "sonar_init_o", "sonar_phase_o", "sonar_active_o",
-               "sonar_pings_o", *(f"echo{i}_ticks_i" for i in range(8))), frozenset({"sim", "run"})),
+               "sonar_pings_o"), frozenset({"sim", "run"})),
     ("Board", ("key_i", "sw_i", "di_i", "ledr_o", "ledg_o", *(f"hex{i}_o" for i in range(8)),
-               "lcd_on_o", "lcd_rs_o", "lcd_rw_o", "lcd_en_o", "lcd_data_o", "lcd_line1_o", "lcd_line2_o",
-               "cycles_o", "instructions_o"), frozenset({"sim", "run"})),
+               "lcd_on_o", "lcd_rs_o", "lcd_rw_o", "lcd_en_o", "lcd_data_o"), frozenset({"sim", "run"})),
+    ("LCD text, run counters", ("lcd_line1_o", "lcd_line2_o", "cycles_o", "instructions_o"), frozenset({"run"})),
 )
 USES = ("sim", "run")
 #: single-bit signals (drawn as a line, not a bus)
@@ -60,8 +64,7 @@ _WIDTHS = {"pc_o": 10, "ac_o": 16, "ir_o": 16, "board/io_addr": 8, "board/io_dat
            "lpwm_duty_o": 12, "rpwm_duty_o": 12, "lcount_i": 32, "rcount_i": 32, "sonaren_o": 8,
            "sonar_sel_o": 3, "sonar_phase_o": 9, "sonar_pings_o": 16, "key_i": 4, "sw_i": 18, "di_i": 11,
            "ledr_o": 18, "ledg_o": 9, "lcd_data_o": 8, "lcd_line1_o": 128, "lcd_line2_o": 128,
-           "cycles_o": 32, "instructions_o": 32,
-           **{f"echo{i}_ticks_i": 16 for i in range(8)}, **{f"hex{i}_o": 7 for i in range(8)}}
+           "cycles_o": 32, "instructions_o": 32, **{f"hex{i}_o": 7 for i in range(8)}}
 
 
 def wave_format(value: str | bool | None) -> str | None:

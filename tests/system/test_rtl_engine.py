@@ -52,11 +52,11 @@ def test_wave_signals_name_every_signal_without_wildcards(tmp_path, use):
     for must in ("pc_o", "ac_o", "ir_o", "io_addr", "io_data_out", "io_data_in", "io_cycle",
                  "io_write", "ledr_o", "ledg_o", "lcd_data_o", "lvelcmd_o", "rvelcmd_o", "sonaren_o",
                  "lcount_i", "rcount_i", "lpwm_duty_o", "rpwm_dir_o", "lvel_o", "sonar_pings_o",
-                 *(f"hex{i}_o" for i in range(8)), *(f"echo{i}_ticks_i" for i in range(8))):
+                 *(f"hex{i}_o" for i in range(8))):
         assert must in names, must
     # the plant only in the co-simulation's dump; the per-clock CPU signals only in scomp run's
     assert ("plant_x_mm_i" in names) == (use == "sim")
-    assert ("state_pos" in names) == ("fetch_o" in names) == (use == "run")
+    assert ("state_pos" in names) == ("fetch_o" in names) == ("lcd_line1_o" in names) == (use == "run")
 
 
 @pytest.mark.simulator_required
