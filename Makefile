@@ -11,6 +11,7 @@ SWITCHES ?=
 SEED     ?=
 CLK_HZ   ?=
 WAVES    ?=
+# WAVES=1 (or fst): dump the run (FST) with waves.gtkw; WAVES=vcd: a VCD instead (docs/waves.md)
 OUT      ?=
 ENGINE   ?=
 KEYS     ?=
