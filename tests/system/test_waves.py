@@ -117,9 +117,9 @@ def test_gtkw_names_the_dump_and_opens_on_the_whole_run(fst_run):
     assert shown_fs == pytest.approx(RUN_S * 10**15, rel=0.01)     # the whole run, not 4 fs
     traces = _gtkw_traces(text)
     for port in PLANT_PORTS:                                       # the plant drawn as steps
-        assert traces[f"board_sim.{port}"] & GTKWFlag.analog_step, port
+        assert traces[f"board_sim.{port}"] & GTKWFlag.analog_step.value, port
     assert "board_sim.lvelcmd_o[15:0]" in traces and "board_sim.board.io_addr[7:0]" in traces
-    assert not traces["board_sim.lvelcmd_o[15:0]"] & GTKWFlag.analog_step
+    assert not traces["board_sim.lvelcmd_o[15:0]"] & GTKWFlag.analog_step.value
 
 
 @pytest.mark.simulator_required
@@ -131,7 +131,7 @@ def test_vcd_on_request_holds_board_and_plant_on_one_time_base(vcd_run):
     head, _, body = text.partition("$enddefinitions")
     assert "$timescale" in head and "1 fs" in head.split("$timescale")[1].split("$end")[0]
     declared = set(re.findall(r"\$var \w+ \d+ \S+ (\w+)", head))
-    assert {s.rsplit("/", 1)[1] for s in wave_signals("sim")} <= declared
+    assert {s.rsplit("/", 1)[-1] for s in wave_signals("sim")} <= declared
     assert not re.search(r"^#\d+\n#", body, re.M)                 # compacted: no empty time stamps
 
     # the plant's pose changes only at plant step boundaries and matches trajectory.csv there
