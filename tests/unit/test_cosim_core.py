@@ -356,3 +356,18 @@ def test_sim_keys_flag_changes_the_start(tmp_path):
         starts.append(res["start_time_s"])
     assert 1.0 <= starts[0] < 1.5
     assert abs((starts[1] - starts[0]) - 2.0) < 0.3
+
+
+def test_protocol_doc_gives_the_messages_sizes():
+    """docs/architecture.md's "The engine's message protocol" names each struct and its size."""
+    import re
+    import struct
+
+    from scomp import ROOT
+    from tb.cosim import link
+
+    text = (ROOT / "docs" / "architecture.md").read_text()
+    section = text.split("## The engine's message protocol", 1)[1]
+    found = dict(re.findall(r"`(<[0-9A-Za-z]+)`, (\d+) bytes", section))
+    for msg in (link.TO_SIM, link.PROBE, link.FROM_SIM, link.END_INFO):
+        assert int(found[msg.format]) == struct.calcsize(msg.format) == msg.size, msg.format
