@@ -25,6 +25,8 @@ from scomp.fileio import AtomicFile
 #: the dump formats; the first is the default
 FORMATS = ("fst", "vcd")
 TOP = "board_sim"
+#: rows of the save file's window an analog (plant) trace is drawn over
+ANALOG_ROWS = 3
 
 #: the plant's probe ports of board_sim (integers: GHDL 2.0's VPI shows no real
 #: signals), in the order of tb.cosim.link.PROBE
@@ -148,6 +150,8 @@ def write_gtkw(path: Path, dump: Path, run_fs: int, use: str) -> None:
 def _trace(g, sig: str, flag) -> None:
     if sig.startswith("plant_"):
         g.trace(_trace_name(sig), datafmt="dec", extraflags=flag.analog_step)
+        for _ in range(ANALOG_ROWS - 1):       # an analog trace is drawn over its blank rows below
+            g.blank(analog_extend=True)
     elif sig in _BITS:
         g.trace(_trace_name(sig), datafmt="bin")
     elif sig == "board/cpu/state_pos":
