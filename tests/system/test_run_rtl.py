@@ -167,10 +167,13 @@ def test_build_is_cached_and_runs_clean_up(monkeypatch):
 
     run_rtl.build_board()
 
-    def no_build(*a, **k):
+    from cocotb_tools.runner import get_runner
+
+    def no_compile(*a, **k):
         raise AssertionError("rebuilt although no source changed")
 
-    monkeypatch.setattr(ghdl, "build", no_build)
+    # the stamp is checked inside ghdl.build's lock: a cached build never compiles
+    monkeypatch.setattr(type(get_runner("ghdl")), "build", no_compile)
     made = []
     real_mkdtemp = run_rtl.tempfile.mkdtemp
 
