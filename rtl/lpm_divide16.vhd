@@ -19,53 +19,18 @@ end entity lpm_divide16;
 
 -- Computed on integers (VHDL's "/" truncates toward zero and "rem" takes the
 -- dividend's sign; a negative remainder is then moved up by |d|, the quotient
--- down by one step toward -inf for d > 0, toward +inf for d < 0), converted
--- through bit loops: a divider in synthesis, and in GHDL many times faster than
--- numeric_std's division of signed vectors.
+-- down by one step toward -inf for d > 0, toward +inf for d < 0): in synthesis
+-- one divider (numeric_std's conversions are wires), and in GHDL many times
+-- faster than numeric_std's division of signed vectors.
 architecture rtl of lpm_divide16 is
-  -- bits <-> integers as bit loops: plain wires in synthesis, and in GHDL
-  -- several times cheaper than numeric_std's conversions (a copy through
-  -- to_01 and an allocation on every call)
-  function to_nat(v : std_logic_vector) return natural is
-    variable n_v : natural := 0;
-  begin
-    for i in v'range loop                      -- v'high first
-      n_v := 2 * n_v;
-      if v(i) = '1' then
-        n_v := n_v + 1;
-      end if;
-    end loop;
-    return n_v;
-  end function to_nat;
-
-  function to_bits(n : natural; width : positive) return std_logic_vector is
-    variable n_v : natural := n;
-    variable r_v : std_logic_vector(width - 1 downto 0);
-  begin
-    for i in 0 to width - 1 loop
-      if n_v mod 2 = 1 then
-        r_v(i) := '1';
-      else
-        r_v(i) := '0';
-      end if;
-      n_v := n_v / 2;
-    end loop;
-    return r_v;
-  end function to_bits;
 begin
   divide : process (numer_i, denom_i)
     variable n_v, d_v : integer range -2 ** 15 to 2 ** 15 - 1;
     variable q_v      : integer range -2 ** 15 to 2 ** 15;
     variable r_v      : integer range -2 ** 15 to 2 ** 15 - 1;
   begin
-    n_v := to_nat(numer_i(14 downto 0));
-    if numer_i(15) = '1' then
-      n_v := n_v - 2 ** 15;
-    end if;
-    d_v := to_nat(denom_i(14 downto 0));
-    if denom_i(15) = '1' then
-      d_v := d_v - 2 ** 15;
-    end if;
+    n_v := to_integer(signed(numer_i));
+    d_v := to_integer(signed(denom_i));
     if d_v = 0 then
       quotient_o <= (others => '1');
       remain_o   <= numer_i;
@@ -84,8 +49,8 @@ begin
           r_v := r_v - d_v;
         end if;
       end if;
-      quotient_o <= to_bits(q_v mod 2 ** 16, 16);
-      remain_o   <= to_bits(r_v, 16);
+      quotient_o <= std_logic_vector(to_signed(q_v, 17)(15 downto 0));  -- 32768 (n = -32768, d < 0) wraps
+      remain_o   <= std_logic_vector(to_unsigned(r_v, 16));
     end if;
   end process divide;
 end architecture rtl;

@@ -42,46 +42,24 @@ architecture rtl of scomp is
     EX_MULT, EX_MLO, EX_MHI, EX_SHIFT2, EX_DIV, EX_DREM, EX_SHIFT3
   );
 
-  constant WORD_MAX_c : natural := 2 ** 16 - 1;
-  subtype word_t is natural range 0 to WORD_MAX_c;
-  subtype addr_t is natural range 0 to MEM_WORDS_c - 1;
+  subtype word_t is std_logic_vector(15 downto 0);
+  subtype addr_t is std_logic_vector(9 downto 0);
   type stack_t is array (0 to STACK_DEPTH_c - 1) of addr_t;
 
-  -- Conversions between bits and naturals as bit loops: plain wires in
-  -- synthesis, and in GHDL several times cheaper than numeric_std's
-  -- to_integer/to_unsigned (which copy the vector, map it through to_01 and
-  -- allocate the result on every call).
-  function to_nat(v : std_logic_vector) return natural is
-    variable n_v : natural range 0 to WORD_MAX_c := 0;
+  -- a word with every bit other than '1' as '0' (IN of an undriven bus reads 0;
+  -- in hardware a plain wire)
+  function clean(v : word_t) return word_t is
+    variable r_v : word_t;
   begin
-    for i in v'range loop                      -- v'high (most significant) first
-      n_v := 2 * n_v;
+    for i in v'range loop
       if v(i) = '1' then
-        n_v := n_v + 1;
-      end if;
-    end loop;
-    return n_v;
-  end function to_nat;
-
-  function to_bits(n : natural; width : positive) return std_logic_vector is
-    variable n_v : natural := n;
-    variable r_v : std_logic_vector(width - 1 downto 0);
-  begin
-    for i in 0 to width - 1 loop
-      if n_v mod 2 = 1 then
         r_v(i) := '1';
       else
         r_v(i) := '0';
       end if;
-      n_v := n_v / 2;
     end loop;
     return r_v;
-  end function to_bits;
-
-  function to_word(v : word_t) return std_logic_vector is
-  begin
-    return to_bits(v, 16);
-  end function to_word;
+  end function clean;
 
   -- the state, for waveforms only, as its position in state_t (GHDL's VCD
   -- writer skips enumeration signals); 0 when WAVE_STATE is false
@@ -162,35 +140,44 @@ begin
 
   -- The CPU: one clocked process; registers are variables, ports and the
   -- signals to the RAM and the LPM units are registers loaded where they change.
+  -- The words are vectors (numeric_std arithmetic where they add): in synthesis
+  -- plain registers and adders, in GHDL no conversion on a load or a move. PC is
+  -- also kept as its number (pc_v: the counter), its bits in pc_bits_v.
   cpu : process (clk_i)
-    variable state_v  : state_t := RESET;
-    variable pc_v     : addr_t := 0;
-    variable pc_bits_v : std_logic_vector(9 downto 0) := (others => '0');  -- pc_v as bits
-    variable ac_v     : word_t := 0;
-    variable ir_v     : word_t := 0;
-    variable xreg_v   : word_t := 0;
-    variable yreg_v   : word_t := 0;
-    variable lo_v     : word_t := 0;
-    variable hi_v     : word_t := 0;
-    variable remai_v  : word_t := 0;
-    variable opcode_v : opcode_t := 0;
-    variable x_v      : addr_t := 0;          -- IR[9:0]
-    variable mdr_v    : word_t;
-    variable halt_v   : boolean := false;
+    variable state_v   : state_t := RESET;
+    variable pc_v      : natural range 0 to MEM_WORDS_c - 1 := 0;
+    variable pc_bits_v : addr_t := (others => '0');   -- pc_v as bits
+    variable inst_addr_v : addr_t := (others => '0'); -- the address of the instruction in DECODE/execute
+    variable ac_v      : word_t := (others => '0');
+    variable xreg_v    : word_t := (others => '0');
+    variable yreg_v    : word_t := (others => '0');
+    variable lo_v      : word_t := (others => '0');
+    variable hi_v      : word_t := (others => '0');
+    variable remai_v   : word_t := (others => '0');
+    variable opcode_v  : opcode_t := 0;
+    variable x_v       : addr_t := (others => '0');   -- IR[9:0]
+    variable halt_v    : boolean := false;
     -- the return stack: a shift register, (0) the top; 0 at configuration, not reset
-    variable stack_v  : stack_t := (others => 0);
+    variable stack_v   : stack_t := (others => (others => '0'));
 
     procedure set_ac(v : word_t) is
     begin
       ac_v := v;
-      ac_o <= to_word(v);
+      ac_o <= v;
     end procedure set_ac;
 
-    procedure set_pc(v : addr_t) is
+    procedure set_pc(n : natural) is           -- the counter (FETCH)
     begin
-      pc_v := v;
-      pc_bits_v := to_bits(v, 10);
+      pc_v := n;
+      pc_bits_v := std_logic_vector(to_unsigned(n, 10));
       pc_o <= pc_bits_v;
+    end procedure set_pc;
+
+    procedure set_pc(a : addr_t) is            -- an address (jumps, CALL, RETURN)
+    begin
+      pc_bits_v := a;
+      pc_v := to_integer(unsigned(a));
+      pc_o <= a;
     end procedure set_pc;
 
     -- the next clock is a FETCH: the RAM reads M[PC]
@@ -202,9 +189,9 @@ begin
     end procedure goto_fetch;
 
     -- a + b modulo 2^16
-    function add16(a : word_t; b : integer) return word_t is
+    function add16(a, b : word_t) return word_t is
     begin
-      return (a + b) mod 2 ** 16;
+      return std_logic_vector(unsigned(a) + unsigned(b));
     end function add16;
 
   begin
@@ -213,7 +200,7 @@ begin
         -- held in RESET: PC, AC and the memory-write flag cleared, the IO strobes dropped
         state_v := RESET;
         set_pc(0);
-        set_ac(0);
+        set_ac(x"0000");
         mw <= '0';
         io_cycle_o <= '0';
         io_write_o <= '0';
@@ -229,27 +216,31 @@ begin
         case state_v is
           when RESET =>                        -- one clock after rstn_i rises
             set_pc(0);
-            set_ac(0);
+            set_ac(x"0000");
             mw <= '0';
             goto_fetch;
 
           when FETCH =>                        -- the RAM reads M[PC]
-            set_pc((pc_v + 1) mod MEM_WORDS_c);
+            inst_addr_v := pc_bits_v;
+            if pc_v = MEM_WORDS_c - 1 then
+              set_pc(0);
+            else
+              set_pc(pc_v + 1);
+            end if;
             addr_from_mdr <= '1';              -- DECODE reads M[IR[9:0]] of the fetched word
             fetch_o <= '0';
             state_v := DECODE;
 
           when DECODE =>                       -- mdr = the instruction; the RAM reads M[IR[9:0]]
-            ir_v := to_nat(mdr);
             ir_o <= mdr;
-            opcode_v := ir_v / 1024;
-            x_v := ir_v mod 1024;
+            opcode_v := to_integer(unsigned(mdr(15 downto 10)));
+            x_v := mdr(9 downto 0);
             ram_addr_reg <= mdr(9 downto 0);
             addr_from_mdr <= '0';
             case opcode_v is
               when OP_LOAD_c | OP_LOADI_c => state_v := EX_LOAD;   -- LOADI = LOAD (2011)
               when OP_STORE_c  =>
-                ram_wdata <= to_word(ac_v);
+                ram_wdata <= ac_v;
                 mw <= '1';                     -- M[x] written at the end of the 3rd clock
                 state_v := EX_STORE;
               when OP_ADD_c    => state_v := EX_ADD;
@@ -262,7 +253,7 @@ begin
               when OP_OR_c     => state_v := EX_OR;
               when OP_XOR_c    => state_v := EX_XOR;
               when OP_SHIFT_c  =>
-                shift_data <= to_word(ac_v);
+                shift_data <= ac_v;
                 shift_distance  <= mdr(3 downto 0);
                 shift_direction <= mdr(4);      -- IR[4] = 1: right
                 state_v := EX_SHIFT;
@@ -279,7 +270,7 @@ begin
                 state_v := EX_IN;
               when OP_OUT_c    =>
                 io_addr_o <= mdr(7 downto 0);
-                io_data_o <= to_word(ac_v);    -- the 3rd and 4th clocks
+                io_data_o <= ac_v;             -- the 3rd and 4th clocks
                 state_v := EX_OUT;
               when OP_LOADX_c  => state_v := EX_LOADX;
               when OP_LOADY_c  => state_v := EX_LOADY;
@@ -288,22 +279,22 @@ begin
               when OP_INCX_c   => state_v := EX_INCX;
               when OP_INCY_c   => state_v := EX_INCY;
               when OP_MULT_c   =>
-                mult_a <= to_word(ac_v);
+                mult_a <= ac_v;
                 mult_sel <= '1';
                 state_v := EX_MULT;
               when OP_MLO_c    => state_v := EX_MLO;
               when OP_MHI_c    => state_v := EX_MHI;
               when OP_SHIFT2_c =>
-                shift2_data <= to_word(ac_v);
+                shift2_data <= ac_v;
                 shift2_sel <= '1';
                 state_v := EX_SHIFT2;
               when OP_DIV_c    =>
-                div_a <= to_word(ac_v);
+                div_a <= ac_v;
                 div_sel <= '1';
                 state_v := EX_DIV;
               when OP_DREM_c   => state_v := EX_DREM;
               when OP_SHIFT3_c =>
-                rotate_data <= to_word(ac_v);
+                rotate_data <= ac_v;
                 rotate_sel <= '1';
                 state_v := EX_SHIFT3;
               when others      =>              -- NOP and the reserved codes: 2 clocks
@@ -312,7 +303,7 @@ begin
 
           -- the execute states: mdr = M[IR[9:0]] in the first one
           when EX_LOAD =>
-            set_ac(to_nat(mdr));
+            set_ac(mdr);
             goto_fetch;
           when EX_STORE =>
             mw <= '0';
@@ -320,69 +311,65 @@ begin
           when EX_STORE2 =>
             goto_fetch;
           when EX_ADD =>
-            set_ac(add16(ac_v, to_nat(mdr)));
+            set_ac(add16(ac_v, mdr));
             goto_fetch;
           when EX_SUB =>
-            set_ac(add16(ac_v, -to_nat(mdr)));
+            set_ac(std_logic_vector(unsigned(ac_v) - unsigned(mdr)));
             goto_fetch;
           when EX_JUMP =>
-            if x_v = (pc_v + MEM_WORDS_c - 1) mod MEM_WORDS_c and not halt_v then
+            if x_v = inst_addr_v and not halt_v then
               halt_v := true;                  -- a JUMP to its own address
               halt_o <= '1';
             end if;
             set_pc(x_v);
             goto_fetch;
           when EX_JNEG =>
-            if ac_v >= 2 ** 15 then
+            if ac_v(15) = '1' then
               set_pc(x_v);
             end if;
             goto_fetch;
           when EX_JPOS =>
-            if ac_v /= 0 and ac_v < 2 ** 15 then
+            if ac_v(15) = '0' and ac_v /= x"0000" then
               set_pc(x_v);
             end if;
             goto_fetch;
           when EX_JZERO =>
-            if ac_v = 0 then
+            if ac_v = x"0000" then
               set_pc(x_v);
             end if;
             goto_fetch;
           when EX_AND =>
-            set_ac(to_nat(to_word(ac_v) and mdr));
+            set_ac(ac_v and mdr);
             goto_fetch;
           when EX_OR =>
-            set_ac(to_nat(to_word(ac_v) or mdr));
+            set_ac(ac_v or mdr);
             goto_fetch;
           when EX_XOR =>
-            set_ac(to_nat(to_word(ac_v) xor mdr));
+            set_ac(ac_v xor mdr);
             goto_fetch;
           when EX_SHIFT =>
-            set_ac(to_nat(shift_result));
+            set_ac(shift_result);
             goto_fetch;
           when EX_SHIFT2 =>
-            set_ac(to_nat(shift2_result));
+            set_ac(shift2_result);
             shift2_sel <= '0';
             goto_fetch;
           when EX_SHIFT3 =>
-            set_ac(to_nat(rotate_result));
+            set_ac(rotate_result);
             rotate_sel <= '0';
             goto_fetch;
           when EX_ADDI =>                      -- AC + sign_extend(IR[9:0])
-            if x_v >= 512 then
-              set_ac(add16(ac_v, x_v - 1024));
-            else
-              set_ac(add16(ac_v, x_v));
-            end if;
+            set_ac(add16(ac_v, (15 downto 10 => x_v(9)) & x_v));
             goto_fetch;
           when EX_ILOAD =>                     -- mdr = the pointer; the RAM reads M[pointer]
             addr_from_mdr <= '0';
             state_v := EX_ILOAD2;
           when EX_ILOAD2 =>
-            set_ac(to_nat(mdr));
+            set_ac(mdr);
             goto_fetch;
           when EX_ISTORE =>                    -- mdr = the pointer
             ram_addr_reg <= mdr(9 downto 0);
-            ram_wdata <= to_word(ac_v);
+            ram_wdata <= ac_v;
             mw <= '1';                         -- M[pointer] written at the end of the 4th clock
             state_v := EX_ISTORE2;
           when EX_ISTORE2 =>
@@ -391,20 +378,15 @@ begin
           when EX_ISTORE3 =>
             goto_fetch;
           when EX_CALL =>                      -- shift down, the oldest entry falls off
-            for i in STACK_DEPTH_c - 1 downto 1 loop
-              stack_v(i) := stack_v(i - 1);
-            end loop;
-            stack_v(0) := pc_v;
+            stack_v := pc_bits_v & stack_v(0 to STACK_DEPTH_c - 2);
             set_pc(x_v);
             goto_fetch;
           when EX_RETURN =>                    -- shift up, the bottom entry is kept
             set_pc(stack_v(0));
-            for i in 0 to STACK_DEPTH_c - 2 loop
-              stack_v(i) := stack_v(i + 1);
-            end loop;
+            stack_v := stack_v(1 to STACK_DEPTH_c - 1) & stack_v(STACK_DEPTH_c - 1);
             goto_fetch;
           when EX_IN =>                        -- the strobe clock: AC takes the bus at its end
-            set_ac(to_nat(io_data_i));    -- a bit other than '1' reads as 0
+            set_ac(clean(io_data_i));          -- a bit other than '1' reads as 0
             io_cycle_o <= '0';
             goto_fetch;
           when EX_OUT =>                       -- the 3rd clock: data on the bus; the 4th: the strobe
@@ -429,14 +411,14 @@ begin
             yreg_v := ac_v;
             goto_fetch;
           when EX_INCX =>
-            xreg_v := (xreg_v + 1) mod 2 ** 16;
+            xreg_v := std_logic_vector(unsigned(xreg_v) + 1);
             goto_fetch;
           when EX_INCY =>
-            yreg_v := (yreg_v + 1) mod 2 ** 16;
+            yreg_v := std_logic_vector(unsigned(yreg_v) + 1);
             goto_fetch;
           when EX_MULT =>                      -- {HI,LO} <- signed(AC) * signed(M[x]); AC unchanged
-            lo_v := to_nat(mult_product(15 downto 0));
-            hi_v := to_nat(mult_product(31 downto 16));
+            lo_v := mult_product(15 downto 0);
+            hi_v := mult_product(31 downto 16);
             mult_sel <= '0';
             goto_fetch;
           when EX_MLO =>
@@ -446,8 +428,8 @@ begin
             set_ac(hi_v);
             goto_fetch;
           when EX_DIV =>
-            set_ac(to_nat(div_quotient));
-            remai_v := to_nat(div_remain);
+            set_ac(div_quotient);
+            remai_v := div_remain;
             div_sel <= '0';
             goto_fetch;
           when EX_DREM =>

@@ -46,21 +46,36 @@ architecture rtl of sonar is
   signal init_r       : std_logic := '0';
   signal pings_r      : integer range 0 to 65535 := 0;
 
-  -- the next enabled transducer after cur (ascending, wrapping; cur itself when it is the only one)
-  function next_enabled(mask : std_logic_vector(7 downto 0); cur : integer range 0 to 7) return integer is
+  -- the next enabled transducer after cur (ascending, wrapping; cur itself when it is the
+  -- only one), as a table indexed by cur & mask: a ROM in synthesis, no search at run time
+  type next_table_t is array (0 to 8 * 256 - 1) of integer range 0 to 7;
+
+  function next_table return next_table_t is
+    variable t_v : next_table_t;
     variable idx_v : integer range 0 to 7;
   begin
-    for k in 1 to 8 loop
-      idx_v := (cur + k) mod 8;
-      if mask(idx_v) = '1' then
-        return idx_v;
-      end if;
+    for cur in 0 to 7 loop
+      for mask in 0 to 255 loop
+        t_v(256 * cur + mask) := cur;
+        for k in 7 downto 0 loop              -- the nearest after cur wins: search from the far end
+          idx_v := (cur + 1 + k) mod 8;
+          if (mask / 2 ** idx_v) mod 2 = 1 then
+            t_v(256 * cur + mask) := idx_v;
+          end if;
+        end loop;
+      end loop;
     end loop;
-    return cur;
-  end function next_enabled;
+    return t_v;
+  end function next_table;
+
+  constant NEXT_c : next_table_t := next_table;
 begin
   control : process (clk_i)
-    variable raw_v : integer range 0 to 65535;
+    -- this edge's write into the current transducer's registers (one write site each)
+    variable store_v : boolean;
+    variable raw_v   : integer range 0 to 65535;
+    variable dist_v  : integer range 0 to 65535;
+    variable flag_v  : std_logic;
   begin
     if rising_edge(clk_i) then
       if rstn_i = '0' then
@@ -72,15 +87,17 @@ begin
         captured_r <= false;
         sel_r      <= 0;
       else
+        store_v := false;
         -- the 10 kHz controller (uses the SONAREN before this edge)
         if tick_i = '1' and sonaren_r /= x"00" then
           if not active_r or phase_r = PING_END_c then
             if active_r and not captured_r then          -- the ping ends without an echo
-              raw_r(sel_r)        <= NONE_c;
-              dist_r(sel_r)       <= NONE_c;
-              echo_flags_r(sel_r) <= '0';
+              store_v := true;
+              raw_v   := NONE_c;
+              dist_v  := NONE_c;
+              flag_v  := '0';
             end if;
-            sel_r      <= next_enabled(sonaren_r, sel_r);  -- a new ping: tick 0
+            sel_r      <= NEXT_c(to_integer(unsigned(std_logic_vector(to_unsigned(sel_r, 3)) & sonaren_r)));  -- a new ping: tick 0
             active_r   <= true;
             phase_r    <= 0;
             init_r     <= '0';
@@ -92,14 +109,21 @@ begin
               init_r <= '1';
             end if;
             if phase_r >= LISTEN_FIRST_c and phase_r <= LISTEN_LAST_c and echo_i = '1' and not captured_r then
-              raw_v               := phase_r + 1 - INIT_TICK_c;
-              raw_r(sel_r)        <= raw_v;
-              dist_r(sel_r)       <= 17 * raw_v - 50;
-              echo_flags_r(sel_r) <= '1';
-              captured_r          <= true;
+              store_v    := true;
+              raw_v      := phase_r + 1 - INIT_TICK_c;
+              dist_v     := 17 * raw_v - 50;
+              flag_v     := '1';
+              captured_r <= true;
             end if;
           end if;
         end if;
+        for k in 0 to 7 loop                  -- one register per transducer, its own enable
+          if store_v and sel_r = k then
+            raw_r(k)        <= raw_v;
+            dist_r(k)       <= dist_v;
+            echo_flags_r(k) <= flag_v;
+          end if;
+        end loop;
         -- OUTs (after the tick: a write of 0 aborts the ping at this very edge)
         if cs_i = '1' and io_write_i = '1' then
           case to_integer(unsigned(io_addr_i)) is

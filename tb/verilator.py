@@ -204,7 +204,7 @@ def convert(name: str, top_entity: str, sources: Sequence[Path], *,
             mod = m.group(1)
             return "" if any(mod == b or re.fullmatch(rf"{b}_[0-9a-f]{{40}}", mod) for b in bb) else m.group(0)
 
-        text = _signed_arith(_blocking_combinational(_port_clashes(_MODULE.sub(keep, text))))
+        text = _onehot_muxes(_bit_strings(_signed_arith(_blocking_combinational(_port_clashes(_MODULE.sub(keep, text))))))
         for b in bb:   # instances of a specialised black box use the plain module name
             text = re.sub(rf"^(\s*){b}_[0-9a-f]{{40}}\b", rf"\1{b}", text, flags=re.M)
         out.write_text(text)
@@ -327,6 +327,54 @@ def _blocking_combinational(text: str) -> str:
     return "\n".join(out)
 
 
+_BIT_STRING = re.compile(r'"([01]+)"')
+
+
+def _bit_strings(text: str) -> str:
+    """GHDL 2.0's Verilog writer prints a wide constant (sonar's 128-bit ``raw_r``
+    power-up value, eight 0xFFFF) as a string, ``"1111..."``: Verilog takes a string as
+    its ASCII bytes, so the registers started as 0x3131 instead of 0xFFFF. Write each as
+    a sized binary literal (the netlist has no other strings)."""
+    return _BIT_STRING.sub(lambda m: f"{len(m.group(1))}'b{m.group(1)}", text)
+
+
+_ONEHOT_CASE = re.compile(
+    r"^(?P<ind>[ ]*)always @\*\n\s*case \((?P<sel>\w+)\)\n"
+    r"(?P<items>(?:[ ]*\d+'b[01]+: \w+ = [^;\n]+;\n)+)"
+    r"[ ]*default: (?P<net>\w+) = (?P<dflt>[^;\n]+);\n[ ]*endcase$", re.M)
+_ONEHOT_ITEM = re.compile(r"^\s*(\d+)'b([01]+): (\w+) = ([^;\n]+);$", re.M)
+
+
+def _onehot_muxes(text: str) -> str:
+    """GHDL writes each one-hot multiplexer (a VHDL ``case`` on a state: one item per
+    choice, most of them "keep the old value") as a ``case`` with a one-hot constant
+    per item, which Verilator evaluates as a chain of full-width compares, item by
+    item (in SCOMP's state machine: 40 compares for each of ~37 registers, every
+    clock). Rewrite each as an ``if`` chain on the selector's bits, one test per
+    distinct value (the bits of all its items): for a one-hot (or zero) selector it
+    picks the item whose pattern equals it, as the ``case``; any other selector
+    matches no item and takes the default, as the ``case``. Exact for every selector."""
+    def fix(m: re.Match) -> str:
+        items = _ONEHOT_ITEM.findall(m.group("items"))
+        widths = {int(w) for w, _, _, _ in items}
+        net = m.group("net")
+        if len(widths) != 1 or any(n != net or pat.count("1") != 1 or len(pat) != int(w)
+                                   for w, pat, n, _ in items):
+            return m.group(0)
+        width = widths.pop()
+        groups: dict[str, int] = {}
+        for _, pat, _, value in items:
+            groups[value] = groups.get(value, 0) | int(pat, 2)
+        ind, sel = m.group("ind"), m.group("sel")
+        lines = [f"{ind}always @*", f"{ind}  if (({sel} & ({sel} - {width}'d1)) != {width}'d0) {net} = {m.group('dflt')};"]
+        for value, mask in sorted(groups.items(), key=lambda kv: -bin(kv[1]).count("1")):
+            lines.append(f"{ind}  else if (({sel} & {width}'b{mask:0{width}b}) != {width}'d0) {net} = {value};")
+        lines.append(f"{ind}  else {net} = {m.group('dflt')};")
+        return "\n".join(lines)
+
+    return _ONEHOT_CASE.sub(fix, text)
+
+
 @lru_cache(maxsize=1)
 def _ghdl_version() -> str:
     try:
@@ -362,8 +410,8 @@ def build(name: str, top_module: str, sources: Sequence[Path], *, kind: str = "c
         args += ["--vpi", "-LDFLAGS", f"-Wl,-rpath,{libs} -L{libs} -lcocotbvpi_verilator"]
     if kind == "trace":     # the bare loop writing dump.vcd (debugging)
         args += ["--trace"]
-    args += ["-CFLAGS", " ".join(["-O2", *cflags])]
-    make_args = ["CFG_CXXFLAGS_PCH_I=-include", "OPT_FAST=-O2", "OPT_SLOW=-O1", "OPT_GLOBAL=-O2"]
+    args += ["-CFLAGS", " ".join(["-O3", *cflags])]
+    make_args = ["CFG_CXXFLAGS_PCH_I=-include", "OPT_FAST=-O3", "OPT_SLOW=-O1", "OPT_GLOBAL=-O3"]
     digest = _digest([MAIN_CPP, *sources], args, make_args, vlt_text, t.version_text)
     stamp = folder / ".build.stamp"
     with ghdl._locked(folder):

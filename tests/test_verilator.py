@@ -61,6 +61,43 @@ def test_combinational_blocks_become_blocking_and_port_clashes_go() -> None:
     assert "wire q_o;" not in out and "assign q_o = q_o;" not in out and ".o(q_o)" in out
 
 
+def _if_chain_value(text: str, env: dict) -> str:
+    """The value an ``always @* if .. else if .. else`` chain (as _onehot_muxes writes it) assigns."""
+    import re
+
+    for line in text.splitlines():
+        m = re.match(r"\s*(?:else )?if \((.*)\) \w+ = (\w+);$", line)
+        if m:
+            cond = re.sub(r"\d+'d(\d+)", r"\1", re.sub(r"\d+'b([01]+)", r"0b\1", m.group(1)))
+            if eval(cond, {}, dict(env)):
+                return env[m.group(2)]
+            continue
+        m = re.match(r"\s*else \w+ = (\w+);$", line)
+        if m:
+            return env[m.group(1)]
+    raise AssertionError(f"no assignment in {text!r}")
+
+
+def test_onehot_case_muxes_become_bit_tests_for_every_selector() -> None:
+    v = ("  always @*\n    case (s)\n      4'b1000: y = a;\n      4'b0100: y = b;\n      4'b0010: y = a;\n"
+         "      4'b0001: y = a;\n      default: y = d;\n    endcase\n")
+    out = verilator._onehot_muxes(v)
+    assert "case" not in out and out.count(" y = a;") == 1      # one test per distinct value
+    items = {0b1000: "A", 0b0100: "B", 0b0010: "A", 0b0001: "A"}
+    for sel in range(16):                                       # zero, one-hot and several bits
+        assert _if_chain_value(out, {"s": sel, "a": "A", "b": "B", "d": "D"}) == items.get(sel, "D"), sel
+    # a real (binary) selector is not one-hot: left as GHDL wrote it
+    binary = "  always @*\n    case (s)\n      2'b00: y = a;\n      2'b11: y = b;\n      default: y = d;\n    endcase\n"
+    assert verilator._onehot_muxes(binary) == binary
+
+
+def test_wide_constants_written_as_strings_become_binary_literals() -> None:
+    v = '  initial\n    n5_q = "1111000011110000111100001111000011110000111100001111000011110000110";\n'
+    out = verilator._bit_strings(v)
+    assert "n5_q = 67'b1111000011110000111100001111000011110000111100001111000011110000110;" in out
+    assert '"' not in out
+
+
 def test_hex_image(tmp_path) -> None:
     p = verilator.write_hex(tmp_path / "m.hex", [0x1234, 0xFFFF])
     lines = p.read_text().splitlines()

@@ -25,6 +25,15 @@
 #include "verilated_vcd_c.h"
 #endif
 
+// The model's own evaluation (what Vtop::eval() runs between its bookkeeping: a
+// deleter sweep and a message-queue flush, each taking a mutex, ~15 % of an edge
+// of the board). The clock loops call it directly for every edge after the first
+// eval(): the design has no dynamic objects and runs on this one thread, so
+// there is nothing to sweep or flush. Verilator 5 names it <prefix>___024root___eval.
+class Vtop___024root;
+void Vtop___024root___eval(Vtop___024root* vlSelf);
+static inline void eval_edge(Vtop* top) { Vtop___024root___eval(top->rootp); }
+
 static uint64_t main_time = 0;  // ps
 double sc_time_stamp() { return static_cast<double>(main_time); }
 
@@ -112,7 +121,7 @@ int main(int argc, char** argv) {
             main_time = t;
             ctx->time(t);
             top->clk = !(clk.k & 1);
-            top->eval();
+            eval_edge(top.get());
             clk.advance();
             if (VerilatedVpi::callValueCbs()) {
                 settle_value_callbacks();
@@ -150,7 +159,7 @@ int main(int argc, char** argv) {
         main_time = t;
         ctx->time(t);
         top->clk = !(clk.k & 1);
-        top->eval();
+        eval_edge(top.get());
 #if VM_TRACE
         tfp->dump(t);
 #endif
