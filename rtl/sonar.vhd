@@ -117,13 +117,15 @@ begin
             end if;
           end if;
         end if;
-        for k in 0 to 7 loop                  -- one register per transducer, its own enable
-          if store_v and sel_r = k then
-            raw_r(k)        <= raw_v;
-            dist_r(k)       <= dist_v;
-            echo_flags_r(k) <= flag_v;
-          end if;
-        end loop;
+        if store_v then
+          for k in 0 to 7 loop                -- one register per transducer, its own enable
+            if sel_r = k then
+              raw_r(k)        <= raw_v;
+              dist_r(k)       <= dist_v;
+              echo_flags_r(k) <= flag_v;
+            end if;
+          end loop;
+        end if;
         -- OUTs (after the tick: a write of 0 aborts the ping at this very edge)
         if cs_i = '1' and io_write_i = '1' then
           case to_integer(unsigned(io_addr_i)) is
