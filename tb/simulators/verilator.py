@@ -204,7 +204,7 @@ def convert(name: str, top_entity: str, sources: Sequence[Path], *,
             mod = m.group(1)
             return "" if any(mod == b or re.fullmatch(rf"{b}_[0-9a-f]{{40}}", mod) for b in bb) else m.group(0)
 
-        text = _onehot_muxes(_bit_strings(_signed_arith(_blocking_combinational(_port_clashes(_MODULE.sub(keep, text))))))
+        text = _onehot_decoders(_onehot_muxes(_bit_strings(_signed_arith(_blocking_combinational(_port_clashes(_MODULE.sub(keep, text)))))))
         for b in bb:   # instances of a specialised black box use the plain module name
             text = re.sub(rf"^(\s*){b}_[0-9a-f]{{40}}\b", rf"\1{b}", text, flags=re.M)
         out.write_text(text)
@@ -373,6 +373,50 @@ def _onehot_muxes(text: str) -> str:
         return "\n".join(lines)
 
     return _ONEHOT_CASE.sub(fix, text)
+
+
+_EQ_CONST = re.compile(r"^\s*assign (\w+) = (\w+) == (\d+)'b([01]+);$", re.M)
+_OR2 = re.compile(r"^\s*assign (\w+) = (\w+) \| (\w+);$", re.M)
+_CONCAT = re.compile(r"^(\s*)assign (\w+) = \{([\w, ]+)\};$", re.M)
+_DECODE_MAX_SEL_BITS = 8
+
+
+def _onehot_decoders(text: str) -> str:
+    """GHDL builds the selector of each one-hot multiplexer as a concatenation of
+    compares of one state (``{s == 6'b100110, s == 6'b100101, ...}``, 40 of them for
+    SCOMP's state, 34 for its opcode), which Verilator computes compare by compare at
+    every clock. Replace each such concatenation (elements: compares of the same
+    selector with a constant, or ORs of them) by a constant table indexed by the
+    selector: the same vector for every selector value."""
+    def each_module(mm: re.Match) -> str:
+        mod = mm.group(0)
+        values: dict[str, tuple[str, int, set[int]]] = {}
+        for name, sel, width, bits in _EQ_CONST.findall(mod):
+            values[name] = (sel, int(width), {int(bits, 2)})
+        for name, a, b in _OR2.findall(mod):
+            if a in values and b in values and values[a][:2] == values[b][:2]:
+                values[name] = (values[a][0], values[a][1], values[a][2] | values[b][2])
+        def fix(m: re.Match) -> str:
+            ind, out, elems = m.group(1), m.group(2), [e.strip() for e in m.group(3).split(",")]
+            if len(elems) < 2 or any(e not in values for e in elems):
+                return m.group(0)
+            sels = {values[e][:2] for e in elems}
+            if len(sels) != 1:
+                return m.group(0)
+            sel, width = sels.pop()
+            if width > _DECODE_MAX_SEL_BITS:
+                return m.group(0)
+            n = len(elems)
+            rows = []
+            for v in range(2 ** width):
+                word = "".join("1" if v in values[e][2] else "0" for e in elems)   # element 0 = MSB
+                rows.append(f"{ind}    {out}_table[{v}] = {n}'b{word};")
+            return (f"{ind}reg [{n - 1}:0] {out}_table [0:{2 ** width - 1}];\n{ind}initial begin\n"
+                    + "\n".join(rows) + f"\n{ind}end\n{ind}assign {out} = {out}_table[{sel}];")
+
+        return _CONCAT.sub(fix, mod)
+
+    return _MODULE.sub(each_module, text)
 
 
 @lru_cache(maxsize=1)

@@ -16,6 +16,7 @@ skipped with the reason.
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
@@ -29,7 +30,7 @@ TIMER_LOOP_K = 400
 
 
 def _timer_loop() -> list[int]:
-    from test_run_rtl import TIMER_LOOP
+    from tests.system.test_run_rtl import TIMER_LOOP
 
     return assemble(TIMER_LOOP.format(k=TIMER_LOOP_K)).words
 
@@ -98,6 +99,19 @@ def test_wide_constants_written_as_strings_become_binary_literals() -> None:
     assert '"' not in out
 
 
+def test_onehot_selectors_become_tables_for_every_state() -> None:
+    v = ("module m\n  (input [1:0] s);\n  wire [2:0] n9_o;\n  assign n1_o = s == 2'b10;\n"
+         "  assign n2_o = s == 2'b01;\n  assign n3_o = s == 2'b11;\n  assign n4_o = n2_o | n3_o;\n"
+         "  assign n9_o = {n1_o, n4_o, n2_o};\n  assign n8_o = {n1_o, t_o};\nendmodule\n")
+    out = verilator._onehot_decoders(v)
+    assert "assign n9_o = n9_o_table[s];" in out
+    table = dict(re.findall(r"n9_o_table\[(\d)\] = 3'b([01]{3});", out))
+    for sel in range(4):             # bit 2: s = 2; bit 1: s = 1 or 3; bit 0: s = 1
+        want = f"{int(sel == 2)}{int(sel in (1, 3))}{int(sel == 1)}"
+        assert table[str(sel)] == want, sel
+    assert "assign n8_o = {n1_o, t_o};" in out          # not all compares: left alone
+
+
 def test_hex_image(tmp_path) -> None:
     p = verilator.write_hex(tmp_path / "m.hex", [0x1234, 0xFFFF])
     lines = p.read_text().splitlines()
@@ -111,7 +125,7 @@ def test_lockstep_random_programs_verilator_vs_iss(tmp_path) -> None:
     """Random programs, seeds 1.., on SCOMP built by Verilator, checked against the ISS at
     every instruction and over all memory at the end (DIFF_INSTRUCTIONS_VL, default 6000)."""
     from tb.models.programs import random_program
-    from test_rtl_diff import _env_int
+    from tests.hdl.test_scomp_lockstep import _env_int
 
     total = _env_int("DIFF_INSTRUCTIONS_VL", 6000)
     per_program = 3000
@@ -165,7 +179,7 @@ def test_run_program_board_identical_on_ghdl_and_verilator() -> None:
 def test_run_program_max_cycles_stops_where_the_iss_stops(max_cycles) -> None:
     from tb.cosim.run_verilator import run_program
     from tb.tools.run import run_iss
-    from test_run_rtl import FOREVER, words
+    from tests.system.test_run_rtl import FOREVER, words
 
     w = words(FOREVER)
     vl = run_program(w, max_cycles, 100_000, phase=0)
