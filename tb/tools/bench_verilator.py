@@ -9,8 +9,8 @@
 * ``verilator_cosim_cycles_per_s``: the demo's runs co-simulated on the Verilator
   engine (cocotb, the plant in Python), SCOMP clocks per wall second in the run loop;
 * ``demo_rtf_12m5``: robot seconds per wall second of the demo's Right Wall at
-  CLK_HZ = 12.5 MHz on the Verilator engine (target >= 1; ``--skip-12m5`` leaves it out:
-  it simulates about 700 M cycles).
+  CLK_HZ = 12.5 MHz on the Verilator engine, over its first WINDOW_12M5_S seconds
+  (62.5 M cycles; target >= 1; ``--skip-12m5`` leaves it out), and the same window on GHDL.
 
 ``python -m tb.tools.bench_verilator`` prints them; tb/tools/bench.py adds them to build/bench.json.
 """
@@ -119,8 +119,9 @@ def figures(firmware: Path, clk_hz: int = 100_000, bare_s: float = 10.0, skip_12
     out["verilator_demo_rtf"] = round(co["rtf"], 2)
     out["verilator_demo_runs"] = co["runs"]
     if not skip_12m5:
-        # at the DE2's own clock both engines run far below real time (about 0.03-0.05 robot s
-        # per wall s here), so the figure is taken over the first WINDOW_12M5_S of the run
+        # at the DE2's own clock both engines run far below real time (Verilator about 0.13,
+        # GHDL about 0.03 robot s per wall s here), so the figure is taken over the first
+        # WINDOW_12M5_S of the run
         print(f"bench: the demo's Right Wall at 12.5 MHz, first {WINDOW_12M5_S:g} s, Verilator and GHDL ...",
               file=sys.stderr)
         r12 = cosim_runs(12_500_000, work / "sim_verilator_12m5", runs=["Right Wall"], window_s=WINDOW_12M5_S)
