@@ -204,7 +204,7 @@ def convert(name: str, top_entity: str, sources: Sequence[Path], *,
             mod = m.group(1)
             return "" if any(mod == b or re.fullmatch(rf"{b}_[0-9a-f]{{40}}", mod) for b in bb) else m.group(0)
 
-        text = _signed_arith(_blocking_combinational(_port_clashes(_MODULE.sub(keep, text))))
+        text = _onehot_decoders(_onehot_muxes(_bit_strings(_signed_arith(_blocking_combinational(_port_clashes(_MODULE.sub(keep, text)))))))
         for b in bb:   # instances of a specialised black box use the plain module name
             text = re.sub(rf"^(\s*){b}_[0-9a-f]{{40}}\b", rf"\1{b}", text, flags=re.M)
         out.write_text(text)
@@ -327,6 +327,98 @@ def _blocking_combinational(text: str) -> str:
     return "\n".join(out)
 
 
+_BIT_STRING = re.compile(r'"([01]+)"')
+
+
+def _bit_strings(text: str) -> str:
+    """GHDL 2.0's Verilog writer prints a wide constant (sonar's 128-bit ``raw_r``
+    power-up value, eight 0xFFFF) as a string, ``"1111..."``: Verilog takes a string as
+    its ASCII bytes, so the registers started as 0x3131 instead of 0xFFFF. Write each as
+    a sized binary literal (the netlist has no other strings)."""
+    return _BIT_STRING.sub(lambda m: f"{len(m.group(1))}'b{m.group(1)}", text)
+
+
+_ONEHOT_CASE = re.compile(
+    r"^(?P<ind>[ ]*)always @\*\n\s*case \((?P<sel>\w+)\)\n"
+    r"(?P<items>(?:[ ]*\d+'b[01]+: \w+ = [^;\n]+;\n)+)"
+    r"[ ]*default: (?P<net>\w+) = (?P<dflt>[^;\n]+);\n[ ]*endcase$", re.M)
+_ONEHOT_ITEM = re.compile(r"^\s*(\d+)'b([01]+): (\w+) = ([^;\n]+);$", re.M)
+
+
+def _onehot_muxes(text: str) -> str:
+    """GHDL writes each one-hot multiplexer (a VHDL ``case`` on a state: one item per
+    choice, most of them "keep the old value") as a ``case`` with a one-hot constant
+    per item, which Verilator evaluates as a chain of full-width compares, item by
+    item (in SCOMP's state machine: 40 compares for each of ~37 registers, every
+    clock). Rewrite each as an ``if`` chain on the selector's bits, one test per
+    distinct value (the bits of all its items): for a one-hot (or zero) selector it
+    picks the item whose pattern equals it, as the ``case``; any other selector
+    matches no item and takes the default, as the ``case``. Exact for every selector."""
+    def fix(m: re.Match) -> str:
+        items = _ONEHOT_ITEM.findall(m.group("items"))
+        widths = {int(w) for w, _, _, _ in items}
+        net = m.group("net")
+        if len(widths) != 1 or any(n != net or pat.count("1") != 1 or len(pat) != int(w)
+                                   for w, pat, n, _ in items):
+            return m.group(0)
+        width = widths.pop()
+        groups: dict[str, int] = {}
+        for _, pat, _, value in items:
+            groups[value] = groups.get(value, 0) | int(pat, 2)
+        ind, sel = m.group("ind"), m.group("sel")
+        lines = [f"{ind}always @*", f"{ind}  if (({sel} & ({sel} - {width}'d1)) != {width}'d0) {net} = {m.group('dflt')};"]
+        for value, mask in sorted(groups.items(), key=lambda kv: -bin(kv[1]).count("1")):
+            lines.append(f"{ind}  else if (({sel} & {width}'b{mask:0{width}b}) != {width}'d0) {net} = {value};")
+        lines.append(f"{ind}  else {net} = {m.group('dflt')};")
+        return "\n".join(lines)
+
+    return _ONEHOT_CASE.sub(fix, text)
+
+
+_EQ_CONST = re.compile(r"^\s*assign (\w+) = (\w+) == (\d+)'b([01]+);$", re.M)
+_OR2 = re.compile(r"^\s*assign (\w+) = (\w+) \| (\w+);$", re.M)
+_CONCAT = re.compile(r"^(\s*)assign (\w+) = \{([\w, ]+)\};$", re.M)
+_DECODE_MAX_SEL_BITS = 8
+
+
+def _onehot_decoders(text: str) -> str:
+    """GHDL builds the selector of each one-hot multiplexer as a concatenation of
+    compares of one state (``{s == 6'b100110, s == 6'b100101, ...}``, 40 of them for
+    SCOMP's state, 34 for its opcode), which Verilator computes compare by compare at
+    every clock. Replace each such concatenation (elements: compares of the same
+    selector with a constant, or ORs of them) by a constant table indexed by the
+    selector: the same vector for every selector value."""
+    def each_module(mm: re.Match) -> str:
+        mod = mm.group(0)
+        values: dict[str, tuple[str, int, set[int]]] = {}
+        for name, sel, width, bits in _EQ_CONST.findall(mod):
+            values[name] = (sel, int(width), {int(bits, 2)})
+        for name, a, b in _OR2.findall(mod):
+            if a in values and b in values and values[a][:2] == values[b][:2]:
+                values[name] = (values[a][0], values[a][1], values[a][2] | values[b][2])
+        def fix(m: re.Match) -> str:
+            ind, out, elems = m.group(1), m.group(2), [e.strip() for e in m.group(3).split(",")]
+            if len(elems) < 2 or any(e not in values for e in elems):
+                return m.group(0)
+            sels = {values[e][:2] for e in elems}
+            if len(sels) != 1:
+                return m.group(0)
+            sel, width = sels.pop()
+            if width > _DECODE_MAX_SEL_BITS:
+                return m.group(0)
+            n = len(elems)
+            rows = []
+            for v in range(2 ** width):
+                word = "".join("1" if v in values[e][2] else "0" for e in elems)   # element 0 = MSB
+                rows.append(f"{ind}    {out}_table[{v}] = {n}'b{word};")
+            return (f"{ind}reg [{n - 1}:0] {out}_table [0:{2 ** width - 1}];\n{ind}initial begin\n"
+                    + "\n".join(rows) + f"\n{ind}end\n{ind}assign {out} = {out}_table[{sel}];")
+
+        return _CONCAT.sub(fix, mod)
+
+    return _MODULE.sub(each_module, text)
+
+
 @lru_cache(maxsize=1)
 def _ghdl_version() -> str:
     try:
@@ -362,8 +454,8 @@ def build(name: str, top_module: str, sources: Sequence[Path], *, kind: str = "c
         args += ["--vpi", "-LDFLAGS", f"-Wl,-rpath,{libs} -L{libs} -lcocotbvpi_verilator"]
     if kind == "trace":     # the bare loop writing dump.vcd (debugging)
         args += ["--trace"]
-    args += ["-CFLAGS", " ".join(["-O2", *cflags])]
-    make_args = ["CFG_CXXFLAGS_PCH_I=-include", "OPT_FAST=-O2", "OPT_SLOW=-O1", "OPT_GLOBAL=-O2"]
+    args += ["-CFLAGS", " ".join(["-O3", *cflags])]
+    make_args = ["CFG_CXXFLAGS_PCH_I=-include", "OPT_FAST=-O3", "OPT_SLOW=-O1", "OPT_GLOBAL=-O3"]
     digest = _digest([MAIN_CPP, *sources], args, make_args, vlt_text, t.version_text)
     stamp = folder / ".build.stamp"
     with ghdl._locked(folder):
