@@ -21,7 +21,7 @@ import re
 import pytest
 
 from scomp.asm import assemble
-from tb.simulators import verilator
+from tb.simulators import verilator, verilog_repair
 
 _WHY = verilator.unavailable()
 needs_verilator = pytest.mark.skipif(_WHY is not None, reason=f"Verilator engine unavailable: {_WHY}")
@@ -46,18 +46,18 @@ def test_case_defaults_restored_from_the_vhdl_netlist() -> None:
             "  with n7_o select n8_o <=\n    n3_q when \"1\",\n    (3 downto 0 => 'X') when others;\n")
     v = ("  always @*\n    case (n5_o)\n      2'b10: n6_o <= n1_q;\n      2'b01: n6_o <= n2_q;\n    endcase\n"
          "  always @*\n    case (n7_o)\n      1'b1: n8_o <= n3_q;\n    endcase\n")
-    out = verilator._add_case_defaults(v, verilator._select_defaults(vhdl))
+    out = verilog_repair.add_case_defaults(v, verilog_repair.select_defaults(vhdl))
     assert "      default: n6_o = 4'b0110;\n    endcase" in out
     assert "      default: n8_o = {4{1'bx}};\n    endcase" in out
     with pytest.raises(Exception, match="no default"):
-        verilator._add_case_defaults(v, {})
+        verilog_repair.add_case_defaults(v, {})
 
 
 def test_combinational_blocks_become_blocking_and_port_clashes_go() -> None:
     v = ("module m\n  (input a,\n   output q_o);\n  wire q_o;\n  assign q_o = q_o;\n  reg x;\n"
          "  always @*\n    case (a)\n      1'b1: x <= a;\n    endcase\n  always @(posedge a)\n    x <= 1'b0;\n"
          "  sub u (.o(q_o));\nendmodule\n")
-    out = verilator._blocking_combinational(verilator._port_clashes(v))
+    out = verilog_repair.blocking_combinational(verilog_repair.port_clashes(v))
     assert "1'b1: x = a;" in out and "    x <= 1'b0;" in out      # flops keep their <=
     assert "wire q_o;" not in out and "assign q_o = q_o;" not in out and ".o(q_o)" in out
 
@@ -82,19 +82,19 @@ def _if_chain_value(text: str, env: dict) -> str:
 def test_onehot_case_muxes_become_bit_tests_for_every_selector() -> None:
     v = ("  always @*\n    case (s)\n      4'b1000: y = a;\n      4'b0100: y = b;\n      4'b0010: y = a;\n"
          "      4'b0001: y = a;\n      default: y = d;\n    endcase\n")
-    out = verilator._onehot_muxes(v)
+    out = verilog_repair.onehot_muxes(v)
     assert "case" not in out and out.count(" y = a;") == 1      # one test per distinct value
     items = {0b1000: "A", 0b0100: "B", 0b0010: "A", 0b0001: "A"}
     for sel in range(16):                                       # zero, one-hot and several bits
         assert _if_chain_value(out, {"s": sel, "a": "A", "b": "B", "d": "D"}) == items.get(sel, "D"), sel
     # a real (binary) selector is not one-hot: left as GHDL wrote it
     binary = "  always @*\n    case (s)\n      2'b00: y = a;\n      2'b11: y = b;\n      default: y = d;\n    endcase\n"
-    assert verilator._onehot_muxes(binary) == binary
+    assert verilog_repair.onehot_muxes(binary) == binary
 
 
 def test_wide_constants_written_as_strings_become_binary_literals() -> None:
     v = '  initial\n    n5_q = "1111000011110000111100001111000011110000111100001111000011110000110";\n'
-    out = verilator._bit_strings(v)
+    out = verilog_repair.bit_strings(v)
     assert "n5_q = 67'b1111000011110000111100001111000011110000111100001111000011110000110;" in out
     assert '"' not in out
 
@@ -103,7 +103,7 @@ def test_onehot_selectors_become_tables_for_every_state() -> None:
     v = ("module m\n  (input [1:0] s);\n  wire [2:0] n9_o;\n  assign n1_o = s == 2'b10;\n"
          "  assign n2_o = s == 2'b01;\n  assign n3_o = s == 2'b11;\n  assign n4_o = n2_o | n3_o;\n"
          "  assign n9_o = {n1_o, n4_o, n2_o};\n  assign n8_o = {n1_o, t_o};\nendmodule\n")
-    out = verilator._onehot_decoders(v)
+    out = verilog_repair.onehot_decoders(v)
     assert "assign n9_o = n9_o_table[s];" in out
     table = dict(re.findall(r"n9_o_table\[(\d)\] = 3'b([01]{3});", out))
     for sel in range(4):             # bit 2: s = 2; bit 1: s = 1 or 3; bit 0: s = 1
@@ -178,15 +178,9 @@ def test_run_program_board_identical_on_ghdl_and_verilator() -> None:
 @pytest.mark.parametrize("max_cycles", [0, 5, 17, 54_321])
 def test_run_program_max_cycles_stops_where_the_iss_stops(max_cycles) -> None:
     from tb.cosim.run_verilator import run_program
-    from tb.tools.run import run_iss
-    from tests.system.test_run_rtl import FOREVER, words
+    from tests.system.test_run_rtl import check_stops_where_the_iss_stops
 
-    w = words(FOREVER)
-    vl = run_program(w, max_cycles, 100_000, phase=0)
-    iss = run_iss(w, max_cycles, 100_000, phase=0)
-    for key in ("pc", "ac", "cycles", "instructions", "halted", "memory"):
-        assert vl[key] == iss[key], f"max_cycles {max_cycles}: {key} verilator {vl[key]!r} iss {iss[key]!r}"
-    assert vl["board"]["hex"] == iss["board"]["hex"]
+    check_stops_where_the_iss_stops(run_program, "verilator", max_cycles, phase=0)
 
 
 @pytest.mark.skipif(_WHY is None, reason="Verilator is available here")
@@ -200,7 +194,7 @@ def test_without_verilator_the_engine_says_how_to_get_it() -> None:
 
 def test_signed_division_rewritten() -> None:
     v = "  assign n3_o = n1_o / n2_o; // sdiv\n  assign n4_o = n1_o % 32'b10; // srem\n"
-    out = verilator._signed_arith(v)
+    out = verilog_repair.signed_arith(v)
     assert "assign n3_o = $signed(n1_o) / $signed(n2_o); // sdiv" in out
     assert "assign n4_o = $signed(n1_o) % $signed(32'b10); // srem" in out
 

@@ -89,17 +89,24 @@ def test_timer_loop_identical_to_iss(clk_hz, k, phase):
     assert len(set(samples)) >= 15             # many different counts were read
 
 
+def check_stops_where_the_iss_stops(run_program, engine: str, max_cycles: int, phase: int) -> None:
+    """A program that never halts, stopped at ``max_cycles`` on ``run_program``'s engine:
+    registers, counts, memory and the board as the ISS has them (also used by
+    tests/hdl/test_verilator.py)."""
+    w = words(FOREVER)
+    got = run_program(w, max_cycles, 100_000, phase=phase)
+    iss = run_iss(w, max_cycles, 100_000, phase=phase)
+    for key in ("pc", "ac", "cycles", "instructions", "halted", "memory"):
+        assert got[key] == iss[key], f"max_cycles {max_cycles}: {key} {engine} {got[key]!r} iss {iss[key]!r}"
+    assert got["board"]["hex"] == iss["board"]["hex"]
+    assert got["board"]["ledr"] == iss["board"]["ledr"]
+
+
 @pytest.mark.parametrize("max_cycles", [0, 1, 2, 3, 4, 5, 16, 17, 1000, 54_321])
 def test_max_cycles_stops_where_the_iss_stops(max_cycles):
     from tb.cosim.run_rtl import run_program
 
-    w = words(FOREVER)
-    rtl = run_program(w, max_cycles, 100_000, phase=321)
-    iss = run_iss(w, max_cycles, 100_000, phase=321)
-    for key in ("pc", "ac", "cycles", "instructions", "halted", "memory"):
-        assert rtl[key] == iss[key], f"max_cycles {max_cycles}: {key} rtl {rtl[key]!r} iss {iss[key]!r}"
-    assert rtl["board"]["hex"] == iss["board"]["hex"]
-    assert rtl["board"]["ledr"] == iss["board"]["ledr"]
+    check_stops_where_the_iss_stops(run_program, "rtl", max_cycles, phase=321)
 
 
 def test_halt_counts_the_final_jump_and_switches():
