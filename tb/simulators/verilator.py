@@ -36,6 +36,7 @@ from pathlib import Path
 
 from scomp import ROOT
 from scomp.errors import UserError
+from scomp.fileio import atomic_write
 from tb.simulators import ghdl, verilog_repair
 
 BUILD = ROOT / "build" / "verilator"
@@ -326,9 +327,7 @@ def write_hex(path: Path, words: Sequence[int], depth: int = 1024) -> Path:
         raise UserError(f"the program has {len(words)} words; SCOMP's memory holds {depth}")
     image = [int(w) & 0xFFFF for w in words] + [0] * (depth - len(words))
     path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text("".join(f"{w:04x}\n" for w in image))
-    tmp.replace(path)
+    atomic_write(path, "".join(f"{w:04x}\n" for w in image))
     return path
 
 
