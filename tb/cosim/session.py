@@ -55,7 +55,6 @@ from scomp.errors import UserError
 from tb.cosim.board_io import (DEFAULT_KEYS, KEYS_RELEASED, PING_INIT_TICK, RESET_OUTPUTS,  # noqa: F401
                                BoardInputs, BoardOutputs, KeyPress, clamp_drive, divider_phase,
                                key_schedule as _key_schedule, norm_view, parse_keys, s16, velcmd_units)
-from tb.cosim.progress import Progress
 from tb.cosim.standin import ControllerBoard, run_session  # noqa: F401  (their old home)
 
 VIEW_EVERY_S = 0.020          # sample the display every 20 ms
@@ -74,12 +73,11 @@ class CosimSession:
                  firmware: str, robot_file: str | Path | None = None,
                  sonar_preset: str | None = None, seed: int = 1, clk_hz: int = 100_000,
                  out_dir: str | Path, waves: str | bool | None = None,
-                 key_schedule: Sequence[Any] | None = None, progress: bool | None = None,
+                 key_schedule: Sequence[Any] | None = None,
                  switches: int | None = None, di: int | None = None,
                  board: str | None = None) -> None:
-        """``progress``: None = a progress line when stderr is a terminal,
-        True = always (forced), False = never.  ``switches`` and ``di`` override the
-        run's.  ``board``: the board profile the engine builds (recorded in the result).
+        """``switches`` and ``di`` override the run's (progress is the caller's:
+        tb.tools.progress watches :attr:`t_s`).  ``board``: the board profile the engine builds (recorded in the result).
         ``waves``: the dump format the engine writes ("fst", "vcd"; True = the default
         format; tb.cosim.waves), or None."""
         self.t_wall0 = time.time()
@@ -111,7 +109,7 @@ class CosimSession:
             "robot_file": str(self.robot.path), "sonar_preset": self.preset.name, "seed": self.seed,
             "clk_hz": clk_hz, "out_dir": str(self.out_dir), "waves": self.waves,
             "key_schedule": [[k.key, k.at_s, k.hold_s] for k in self.keys],
-            "progress": progress, "switches": switches, "di": di, "board": board}
+            "switches": switches, "di": di, "board": board}
         self._init_time()
         self._init_plant()
         # records
@@ -121,7 +119,6 @@ class CosimSession:
         self._last_view: dict | None = None
         self._keys_now = KEYS_RELEASED
         self._record(0.0)
-        self.progress = Progress(progress)
         self._started = False
 
     def _init_time(self) -> None:
@@ -169,7 +166,6 @@ class CosimSession:
 
     def _start(self) -> None:
         self._started = True
-        self.progress.start()
 
     @property
     def t_s(self) -> float:
@@ -262,8 +258,6 @@ class CosimSession:
                 self._last_view = v
         if self.ended or self.step_index % self._traj_every == 0:
             self._record(t1)
-        if self.progress.due():
-            self.progress.show(self)
         return not self.ended
 
     def _schedule_trace(self, sel: int, phase: int) -> None:
@@ -316,8 +310,6 @@ class CosimSession:
             self.scorer.abort(self.t_s)
             self.ended = True
             self._record(self.t_s)
-        if self.progress.enabled:
-            self.progress.show(self, final=True)
         from tb.cosim.run_files import result_of, write_run_files
         result = result_of(self, cycles=cycles, wall_s=wall_s, engine=engine)
         if extra:

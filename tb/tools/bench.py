@@ -99,7 +99,7 @@ def record_stimulus(firmware: Path, course: str, run: str, clk_hz: int, out: Pat
     words = prog.words
     profile = prog.board or "seed"
     session = CosimSession(course, run, firmware=str(firmware), clk_hz=clk_hz,
-                           out_dir=out.parent / "iss_run", progress=False, board=profile)
+                           out_dir=out.parent / "iss_run", board=profile)
     lines: list[str] = []
     last: list[tuple] = [()]
     inputs = session.inputs

@@ -56,7 +56,7 @@ def measure() -> dict:
     def session() -> float:
         from tb.cosim.session import BoardOutputs, CosimSession
         with tempfile.TemporaryDirectory() as d:
-            s = CosimSession(course, course.runs[0], firmware="bench", out_dir=d, progress=False)
+            s = CosimSession(course, course.runs[0], firmware="bench", out_dir=d)
             n = 2000
             t = time.perf_counter()
             for k in range(n):

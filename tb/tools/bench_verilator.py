@@ -89,7 +89,7 @@ def cosim_runs(clk_hz: int, out: Path, runs: list[str] | None = None, *, engine:
         if window_s is not None:
             run = dataclasses.replace(run, time_limit_s=float(window_s))
         session = CosimSession(course, run, firmware=_label(fw), clk_hz=clk_hz,
-                               out_dir=out / run.name.replace(" ", "_"), progress=False, board=board)
+                               out_dir=out / run.name.replace(" ", "_"), board=board)
         engine_fn = run_session_verilator if engine == "verilator" else run_session_rtl
         results.append(engine_fn(session, mif_path, profile=board))
     cycles = sum(r["cycles"] for r in results)

@@ -142,7 +142,7 @@ def _run_case(case: Case, engine: str, out: str, seed: int = 1, clk_hz: int = 10
         words, mif_path = load_firmware(fw, d)
         profile = board or firmware_board(mif_path) or DEFAULT_BOARD
         session = CosimSession(case.course, case.run, firmware=case.firmware, sonar_preset=case.preset,
-                               seed=seed, clk_hz=clk_hz, out_dir=d, progress=False, board=profile)
+                               seed=seed, clk_hz=clk_hz, out_dir=d, board=profile)
         from scomp.signals import Terminated
         try:
             if engine == "iss":

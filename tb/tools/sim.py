@@ -201,7 +201,7 @@ def cli_sim(args) -> int:
             try:
                 session = CosimSession(course, run, firmware=_label(fw), robot_file=robot.path,
                                        sonar_preset=args.sonar, seed=args.seed, clk_hz=clk_hz,
-                                       out_dir=out_dir, waves=waves, progress=False,
+                                       out_dir=out_dir, waves=waves,
                                        switches=args.switches, key_schedule=keys, board=board)
                 result = _run_one(engine, session, words, mif_path, board)
             except (KeyboardInterrupt, Terminated):

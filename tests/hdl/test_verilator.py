@@ -210,8 +210,7 @@ def _demo_run(engine: str, run_name: str, out_dir, clk_hz: int = 100_000) -> dic
     run = next(r for r in course.runs if r.name == run_name)
     words, mif_path = load_firmware(fw, out_dir / "fw")
     board = firmware_board(mif_path) or DEFAULT_BOARD
-    session = CosimSession(course, run, firmware=_label(fw), clk_hz=clk_hz, out_dir=out_dir / "run",
-                           progress=False, board=board)
+    session = CosimSession(course, run, firmware=_label(fw), clk_hz=clk_hz, out_dir=out_dir / "run", board=board)
     if engine == "rtl":
         from tb.cosim.rtl_engine import run_session_rtl
         return run_session_rtl(session, mif_path, profile=board)

@@ -34,8 +34,7 @@ def _cosim(tmp_path: Path, fw: Path, course, run: str, preset: str | None = None
     from tb.cosim.iss_engine import run_session_iss
     words = list(assemble_file(fw).words)
     s = CosimSession(course, run, firmware=fw.name, sonar_preset=preset, seed=seed, clk_hz=clk_hz,
-                     out_dir=tmp_path / f"{fw.stem}-{run}-{preset}-{clk_hz}".replace(" ", "_"),
-                     progress=False)
+                     out_dir=tmp_path / f"{fw.stem}-{run}-{preset}-{clk_hz}".replace(" ", "_"))
     r = run_session_iss(s, words)
     r["out_dir"] = str(s.out_dir)
     return r

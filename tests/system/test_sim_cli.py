@@ -127,7 +127,7 @@ def test_iss_engine_holds_scomp_in_reset_while_key0_is_down(tmp_path):
                       '[[runs]]\nname = "R"\nside = "right"\nfollow = 0\n'
                       'start = { x_cm = 20, y_cm = -170, heading_deg = 0 }\n')
     words = assemble(COUNTER).words
-    s = CosimSession(str(course), "R", firmware="counter", out_dir=tmp_path / "o", progress=False,
+    s = CosimSession(str(course), "R", firmware="counter", out_dir=tmp_path / "o",
                      key_schedule=[(0, 1.0, 0.1)])
     r = run_session_iss(s, words)
     assert r["outcome"] == "timeout" and r["resets"] == 1 and r["instructions"] > 50_000

@@ -85,8 +85,7 @@ def test_iss_and_verilator_engines_refuse_waves(tmp_path):
     from tb.cosim.session import CosimSession
     from tb.cosim.verilator_engine import run_session_verilator
 
-    s = CosimSession(COURSES_DIR / "demo.toml", "Right Wall", firmware="fw", out_dir=tmp_path, waves="fst",
-                     progress=False)
+    s = CosimSession(COURSES_DIR / "demo.toml", "Right Wall", firmware="fw", out_dir=tmp_path, waves="fst")
     with pytest.raises(UserError, match="ISS engine has no HDL"):
         run_session_iss(s, [0] * 1024)
     with pytest.raises(UserError, match="Verilator engine writes no waveforms"):

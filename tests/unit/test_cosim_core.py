@@ -71,7 +71,7 @@ def outputs(lpwm=0, rpwm=0, **kw) -> BoardOutputs:
 
 def test_constant_commands_end_in_collision_and_write_every_file(course, tmp_path):
     out = tmp_path / "out"
-    s = CosimSession(course, "Into the wall", firmware="fw.asm", out_dir=out, progress=False)
+    s = CosimSession(course, "Into the wall", firmware="fw.asm", out_dir=out)
     assert s.step_s == 0.005 and s.step_cycles == 500 and s.switches == 0x0420
     r = run_session(s, constant(60, 60, after=0.3))
     assert r["outcome"] == "collision" and r["collisions"] == 1
@@ -107,7 +107,7 @@ def test_constant_commands_end_in_collision_and_write_every_file(course, tmp_pat
 
 
 def test_a_run_that_never_gets_anywhere_times_out(course, tmp_path):
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False)
+    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path)
     r = run_session(s, constant(10, 30))                 # circles in the open
     assert r["outcome"] == "timeout" and r["collisions"] == 0
     assert r["sim_time_s"] == pytest.approx(4.0) and s.step_index == 800
@@ -116,7 +116,7 @@ def test_a_run_that_never_gets_anywhere_times_out(course, tmp_path):
 
 
 def test_zero_order_hold_one_step_latency(course, tmp_path):
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False)
+    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path)
     assert s.advance(outputs(1000, -1000))               # step 0: the plant still holds 0
     assert s.plant.vl == 0.0 and s.inputs().lcount == 0
     assert s.advance(outputs(1000, -1000))               # step 1: the drives from step 0
@@ -129,7 +129,7 @@ def test_zero_order_hold_one_step_latency(course, tmp_path):
 
 
 def test_inputs_are_raw_counts_and_echo_ticks(course, tmp_path):
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False)
+    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path)
     for _ in range(60):                                  # 0.3 s: before KEY3 goes down at 0.5 s
         s.advance(outputs(-2000, 2000))                  # both wheels backwards
     inp = s.inputs()
@@ -143,7 +143,7 @@ def test_a_new_ping_is_traced_at_the_last_boundary_before_its_init(course, tmp_p
     """The outputs show ping 1 of sonar 5 at phase p: its INIT comes 101 - p ticks
     on; the trace lands on the inputs of the step that starts at the last boundary
     at least one tick before it, never earlier, and only once."""
-    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path, progress=False, seed=2)
+    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path, seed=2)
     ph, T, sc = s.divider_phase, s.tick_cycles, s.step_cycles
     s.advance(outputs())
     s.inputs()
@@ -166,7 +166,7 @@ def test_engines_one_step_ahead_trace_the_same(course, tmp_path):
     """The order of tb.cosim.rtl_engine (inputs of step n+1 taken before the outputs of
     step n) gives the same inputs as the plain loop."""
     def plain():
-        s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / "a", progress=False)
+        s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / "a")
         b, got = ControllerBoard(s), []
         b.lvelcmd, b.rvelcmd, b.sonaren = 40, 40, 0x21
         for _ in range(400):
@@ -176,7 +176,7 @@ def test_engines_one_step_ahead_trace_the_same(course, tmp_path):
         return got
 
     def ahead():
-        s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / "b", progress=False)
+        s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / "b")
         b, got = ControllerBoard(s), []
         b.lvelcmd, b.rvelcmd, b.sonaren = 40, 40, 0x21
         inp = s.inputs()
@@ -198,12 +198,12 @@ def test_engines_one_step_ahead_trace_the_same(course, tmp_path):
 
 
 def test_key_schedule(course, tmp_path):
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False)
+    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path)
     assert s.keys == DEFAULT_KEYS
     assert s.key_bits(0.0) == 0b1111
     assert s.key_bits(0.5) == 0b0111 and s.key_bits(0.69) == 0b0111 and s.key_bits(0.7) == 0b1111
     assert s.key_bits(1.1) == 0b1011 and s.key_bits(1.2) == 0b1111
-    s2 = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False,
+    s2 = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path,
                       key_schedule=[(0, 0.0, 0.05), {"key": 1, "at_s": 2.0}])
     assert s2.keys == (KeyPress(0, 0.0, 0.05), KeyPress(1, 2.0, 0.2))
     assert s2.inputs().keys == 0b1110                       # KEY0 held: reset
@@ -213,8 +213,7 @@ def test_key_schedule(course, tmp_path):
 
 def test_same_seed_same_run_other_seed_other_noise(course, tmp_path):
     def go(seed, sub):
-        s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / sub,
-                         progress=False, seed=seed)
+        s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / sub, seed=seed)
         run_session(s, constant(40, 40, mask=0xFF))
         return (tmp_path / sub / "trajectory.csv").read_text()
     a, b, c = go(5, "a"), go(5, "b"), go(6, "c")
@@ -222,7 +221,7 @@ def test_same_seed_same_run_other_seed_other_noise(course, tmp_path):
 
 
 def test_pickle_and_spec_round_trip(course, tmp_path):
-    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / "a", progress=False,
+    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path / "a",
                      seed=3, waves=True)
     s2 = pickle.loads(pickle.dumps(s))
     s3 = CosimSession.from_spec(json.loads(json.dumps(s.spec)))
@@ -236,7 +235,7 @@ def test_pickle_and_spec_round_trip(course, tmp_path):
 
 def test_waves_formats(course, tmp_path):
     def waves(v):
-        return CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False, waves=v).waves
+        return CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, waves=v).waves
     assert (waves(None), waves(False), waves(True), waves("fst"), waves("vcd")) == (None, None, "fst", "fst", "vcd")
     with pytest.raises(UserError, match="fst, vcd"):
         waves("ghw")
@@ -248,7 +247,7 @@ def test_probe_values_follow_the_plant(course, tmp_path):
     from tb.cosim.link import PROBE
     from tb.cosim.waves import PLANT_PORTS
 
-    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path, progress=False)
+    s = CosimSession(course, "Into the wall", firmware="fw", out_dir=tmp_path)
     v0 = s.probe_values()
     assert len(v0) == len(PLANT_PORTS) == len(PROBE.unpack(PROBE.pack(*v0)))
     st = s.run.start
@@ -297,7 +296,7 @@ def test_gpi_internals_canary():
 
 
 def test_finish_before_the_end_is_an_aborted_run(course, tmp_path):
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=False)
+    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path)
     for _ in range(10):
         s.advance(RESET_OUTPUTS)
     r = s.finish(cycles=5000, wall_s=0.1, engine="test", extra={"instructions": 7})
@@ -313,17 +312,6 @@ def test_clock_must_suit_the_timer(course, tmp_path):
         CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, clk_hz=33_330)
     s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, clk_hz=12_500_000)
     assert s.step_cycles == 62_500 and s.step_s == 0.005 and s.tick_cycles == 1250
-
-
-def test_progress_line_when_forced(course, tmp_path, capsys):
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path, progress=True)
-    s.progress.next = 0.0
-    run_session(s, constant(10, 30))
-    err = capsys.readouterr().err
-    assert "[box / Circle] t =" in err and "real time" in err and "section 1/1" in err
-    s = CosimSession(course, "Circle", firmware="fw", out_dir=tmp_path)      # auto: not a tty here
-    run_session(s, constant(10, 30))
-    assert capsys.readouterr().err == ""
 
 
 def test_run_dir_is_filesystem_safe(course):

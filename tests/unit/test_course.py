@@ -223,9 +223,9 @@ def test_optional_di_key(tmp_path):
     assert load_course(write_course(tmp_path, GOOD)).runs[0].di == 0
     c = load_course(write_course(tmp_path, good((RUN + ("di",), 0x7FF))))
     assert c.runs[0].di == 0x7FF
-    s = CosimSession(c, None, firmware="fw", out_dir=tmp_path / "o", progress=False)
+    s = CosimSession(c, None, firmware="fw", out_dir=tmp_path / "o")
     assert s.inputs().di == 0x7FF
-    s = CosimSession(c, None, firmware="fw", out_dir=tmp_path / "o", progress=False, di=5)
+    s = CosimSession(c, None, firmware="fw", out_dir=tmp_path / "o", di=5)
     assert s.inputs().di == 5
     for bad in (0x800, -1, "high", True):
         with pytest.raises(UserError) as e:

@@ -189,7 +189,7 @@ def test_result_keys_match_the_spec(course, tmp_path):
     spec_keys = {"course", "run", "side", "firmware", "outcome", "time_s", "completeness_pct",
                  "accuracy_pct", "collisions", "seed", "clk_hz", "cycles", "wall_s", "sections"}
     sec_keys = {"index", "completed", "accurate", "mean_cm", "rms_error_cm", "max_error_cm"}
-    s = CosimSession(course, "outside", firmware="none", out_dir=tmp_path, progress=False)
+    s = CosimSession(course, "outside", firmware="none", out_dir=tmp_path)
     from tb.cosim.session import RESET_OUTPUTS
     r = run_session(s, lambda sess, inp: RESET_OUTPUTS)
     assert spec_keys <= set(r)
