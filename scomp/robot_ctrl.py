@@ -1,7 +1,7 @@
 """The FPGA's AmigoBot controllers of the 2011 DE2bot as pure Python: the sonar controller
 (rtl/sonar.vhd + tb/hdl/echo_model.vhd) and the two wheels (rtl/robot_io.vhd, rtl/vel_control.vhd).
 
-Equal to the VHDL tick for tick (tests/hdl/test_robot_lockstep.py). The caller (the ISS board
+Equal to the VHDL tick for tick (tb/benches/robot_lockstep.py). The caller (the ISS board
 model) keeps the order the hardware has at one clock edge ``e``:
 
 1. ``read(...)`` of an IN whose strobe clock ends at ``e`` (state after edge ``e-1``);
