@@ -53,12 +53,6 @@ def velcmd_units(word: int) -> int:
     return b - 0x100 if b & 0x80 else b
 
 
-def divider_phase(seed: int, clk_hz: int) -> int:
-    """The time base's power-on phase for a run (one function for every engine)."""
-    from scomp import devices
-    return int(devices.divider_phase(seed, clk_hz))
-
-
 @dataclass(frozen=True)
 class KeyPress:
     """KEY ``key`` (0..3) held down from ``at_s`` for ``hold_s`` seconds."""
@@ -70,11 +64,6 @@ class KeyPress:
 # The seed's start-up: "KEY3 is then pressed to initialize the robot. Lastly,
 # KEY2 is pressed to start the program."
 DEFAULT_KEYS = (KeyPress(3, 0.5, 0.2), KeyPress(2, 1.0, 0.2))
-
-
-def s16(v: int) -> int:
-    v = int(v) & 0xFFFF
-    return v - 0x10000 if v & 0x8000 else v
 
 
 def parse_keys(text: str) -> tuple[KeyPress, ...]:

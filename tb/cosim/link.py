@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Callable
 
 from scomp.errors import UserError
-from tb.cosim.session import BoardInputs, BoardOutputs
+from tb.cosim.board_io import BoardInputs, BoardOutputs
 
 #: to the simulator: the run ended with the step just simulated (1) or not (0), then
 #: the inputs for the next step in board_sim's port order (tb.cosim.top_session._INPUT_PORTS):

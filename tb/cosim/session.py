@@ -52,10 +52,10 @@ from robot_model.course import Course, Run, load_course
 from robot_model.scoring import Scorer
 from robot_model.sonar import NO_ECHO, board_mm
 from scomp.errors import UserError
-from tb.cosim.board_io import (DEFAULT_KEYS, KEYS_RELEASED, PING_INIT_TICK, RESET_OUTPUTS,  # noqa: F401
-                               BoardInputs, BoardOutputs, KeyPress, clamp_drive, divider_phase,
-                               key_schedule as _key_schedule, norm_view, parse_keys, s16, velcmd_units)
-from tb.cosim.standin import ControllerBoard, run_session  # noqa: F401  (their old home)
+from scomp.devices import divider_phase
+from scomp.isa import to_signed16 as s16
+from tb.cosim.board_io import (KEYS_RELEASED, PING_INIT_TICK, RESET_OUTPUTS, BoardInputs, BoardOutputs, clamp_drive,
+                               key_schedule as _key_schedule, norm_view, velcmd_units)
 
 VIEW_EVERY_S = 0.020          # sample the display every 20 ms
 TRAJ_EVERY_S = 0.020          # one trajectory row every 20 ms (and the last step)
@@ -119,7 +119,6 @@ class CosimSession:
         self._last_view: dict | None = None
         self._keys_now = KEYS_RELEASED
         self._record(0.0)
-        self._started = False
 
     def _init_time(self) -> None:
         """Whole clocks per plant step, at most the robot file's step."""
@@ -148,10 +147,8 @@ class CosimSession:
         self._traces: list[tuple[int, int]] = []     # (step boundary, transducer) still to trace
         self.echo_ticks = [NO_ECHO] * 8              # what the board's echo model is given
         self._echo_mm = [NO_ECHO] * 8                # what each last traced ping reads on the board
-        self.late_traces = 0
         self._awaiting_outputs = False               # step_plant() done, take_outputs() not yet
         self.ended = False
-        self.finished = False
 
     @classmethod
     def from_spec(cls, spec: dict[str, Any]) -> "CosimSession":
@@ -163,9 +160,6 @@ class CosimSession:
     def time_limit_s(self) -> float:
         """The run's time limit (simulated seconds)."""
         return self.run.time_limit_s
-
-    def _start(self) -> None:
-        self._started = True
 
     @property
     def t_s(self) -> float:
@@ -219,8 +213,6 @@ class CosimSession:
             raise RuntimeError("advance() after the run has ended")
         if self._awaiting_outputs:
             raise RuntimeError("step_plant() twice without take_outputs()")
-        if not self._started:
-            self._start()
         t0 = self.t_s
         p = self.plant
         p.step(self.step_ns, self._drive[0], self._drive[1])
@@ -272,7 +264,6 @@ class CosimSession:
         k = (e_init - tk) // self.step_cycles
         if k < self.step_index:                          # cannot happen with steps of <= 5 ms
             k = self.step_index
-            self.late_traces += 1
         self._traces.append((k, sel))
         if k == self.step_index:
             self._trace_due()

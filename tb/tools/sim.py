@@ -162,7 +162,8 @@ def _aborted(session, out_dir: Path, course, run, fw: Path, args, engine: str) -
 def cli_sim(args) -> int:
     from robot_model.config import load_robot
     from robot_model.course import load_course
-    from tb.cosim.session import CosimSession, parse_keys, run_dir
+    from tb.cosim.board_io import parse_keys
+    from tb.cosim.session import CosimSession, run_dir
 
     robot = load_robot(args.robot)
     robot.preset(args.sonar)                            # an unknown preset fails now

@@ -10,7 +10,6 @@ is tb/benches/board_lockstep.py. A second test runs ``tb.cosim.run_rtl.run_progr
 """
 from __future__ import annotations
 
-import inspect
 import json
 import tempfile
 from pathlib import Path
@@ -202,15 +201,10 @@ def test_key0_in_lockstep(profile, first, hold):
 
 
 def test_scomp_run_rtl_equals_iss():
-    """``scomp run --engine rtl`` and ``--engine iss``: the same end (when run_program takes the profile)."""
+    """``scomp run --engine rtl`` and ``--engine iss``: the same end, per board profile."""
     from tb.tools.run import run_iss
     from tb.cosim.run_rtl import run_program
 
-    params = inspect.signature(run_program).parameters
-    names = [n for n in ("board", "profile") if n in params]
-    phases = [n for n in ("phase", "divider_phase") if n in params]
-    if not names or not phases:
-        pytest.skip("tb.cosim.run_rtl.run_program takes no board profile / divider phase yet (branch board)")
     halting = """
         LOAD    Val
         OUT     LCD
@@ -227,7 +221,7 @@ T:      DW      0
     for src, cycles, profile in cases:
         words = prog(src)
         phase = divider_phase(1, clk)
-        rtl = run_program(words, cycles, clk, **{names[0]: profile, phases[0]: phase})
+        rtl = run_program(words, cycles, clk, board=profile, phase=phase)
         iss = run_iss(words, cycles, clk, board=profile, phase=phase)
         for key in ("pc", "ac", "cycles", "instructions", "halted", "memory"):
             assert rtl[key] == iss[key], (profile, key)

@@ -1,7 +1,6 @@
 """The installed `scomp` command: `scomp asm` and `scomp run --engine iss` (subprocess)."""
 from __future__ import annotations
 
-import importlib.util
 import json
 import subprocess
 import sys
@@ -190,12 +189,6 @@ def test_run_asm_errors_are_reported(tmp_path):
     p.write_text("JUMP Missing\n")
     r = scomp("run", str(p), "--json")
     assert r.returncode == 2 and f"{p}:1: undefined symbol 'Missing'" in r.stderr and r.stdout == ""
-
-
-@pytest.mark.skipif(importlib.util.find_spec("tb.cosim.run_rtl") is not None, reason="the RTL engine exists")
-def test_run_rtl_without_the_engine_is_a_clear_error(prog):
-    r = scomp("run", str(prog), "--engine", "rtl")
-    assert r.returncode == 2 and "RTL engine is not available" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_example_board_demo():

@@ -10,8 +10,9 @@ import pytest
 
 from robot_model.course import load_course
 from scomp.errors import UserError
-from tb.cosim.session import (DEFAULT_KEYS, RESET_OUTPUTS, BoardOutputs, ControllerBoard,
-                           CosimSession, KeyPress, run_dir, run_session)
+from tb.cosim.board_io import DEFAULT_KEYS, RESET_OUTPUTS, BoardOutputs, KeyPress
+from tb.cosim.session import CosimSession, run_dir
+from tb.cosim.standin import ControllerBoard, run_session
 from robot_model.sonar import board_mm
 
 COURSE = """\
@@ -319,7 +320,7 @@ def test_run_dir_is_filesystem_safe(course):
 
 
 def test_parse_keys_flag():
-    from tb.cosim.session import KeyPress, parse_keys
+    from tb.cosim.board_io import KeyPress, parse_keys
     assert parse_keys("KEY3@0.5:0.3, key2@1.25") == (KeyPress(3, 0.5, 0.3), KeyPress(2, 1.25, 0.2))
     assert parse_keys("0@2") == (KeyPress(0, 2.0, 0.2),)
     for bad in ("KEY3", "KEY9@1", "KEYx@1", "KEY2@-1", ""):

@@ -51,18 +51,24 @@ def imports_of(path: Path) -> list[tuple[int, str]]:
 SOURCES = sorted(p for d in ("scomp", "robot_model", "tb") for p in (ROOT / d).rglob("*.py"))
 
 
-@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(ROOT)))
-def test_imports_point_down(path: Path) -> None:
-    me = layer_of(module_name(path))
-    if me is None or me == "tb":
-        return
+def violations(path: Path, me: str) -> list[str]:
+    """The imports of ``path`` (a module of layer ``me``) that point to a layer it may not use."""
     bad = []
     for line, mod in imports_of(path):
         other = layer_of(mod)
         if other is None or other == me or other == "tb":
             continue
         if other not in ALLOWED[me]:
-            bad.append(f"{path.relative_to(ROOT)}:{line}: {me} imports {mod} ({other})")
+            bad.append(f"{path}:{line}: {me} imports {mod} ({other})")
+    return bad
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: str(p.relative_to(ROOT)))
+def test_imports_point_down(path: Path) -> None:
+    me = layer_of(module_name(path))
+    if me is None or me == "tb":
+        return
+    bad = violations(path, me)
     assert not bad, "\n".join(bad)
 
 
@@ -79,4 +85,6 @@ def test_a_violation_is_seen(tmp_path: Path) -> None:
     f.write_text("import os\nfrom tb.cosim.session import CosimSession\ndef f():\n    import tb.tools.sim\n")
     mods = [m for _, m in imports_of(f)]
     assert "tb.cosim.session" in mods and "tb.tools.sim" in mods and "os" in mods
-    assert "tb.cosim" not in ALLOWED["robot_model"]
+    bad = violations(f, "robot_model")
+    assert len(bad) == 2 and "tb.cosim.session" in bad[0] and "tb.tools.sim" in bad[1], bad
+    assert violations(f, "tb.cli") == []          # the command line may import both

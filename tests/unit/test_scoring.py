@@ -185,12 +185,13 @@ def test_far_away_crossing_does_not_complete(course):
 
 def test_result_keys_match_the_spec(course, tmp_path):
     """cosim.md's result.json example: every key, and each section's keys."""
-    from tb.cosim.session import CosimSession, run_session
+    from tb.cosim.session import CosimSession
+    from tb.cosim.standin import run_session
     spec_keys = {"course", "run", "side", "firmware", "outcome", "time_s", "completeness_pct",
                  "accuracy_pct", "collisions", "seed", "clk_hz", "cycles", "wall_s", "sections"}
     sec_keys = {"index", "completed", "accurate", "mean_cm", "rms_error_cm", "max_error_cm"}
     s = CosimSession(course, "outside", firmware="none", out_dir=tmp_path)
-    from tb.cosim.session import RESET_OUTPUTS
+    from tb.cosim.board_io import RESET_OUTPUTS
     r = run_session(s, lambda sess, inp: RESET_OUTPUTS)
     assert spec_keys <= set(r)
     assert all(sec_keys <= set(sec) for sec in r["sections"])
