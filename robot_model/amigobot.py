@@ -35,11 +35,6 @@ class Pose:
         return d - 360.0 if d > 180.0 else d
 
 
-def to_s16(v: int) -> int:
-    """A signed integer as a 16-bit two's-complement word."""
-    return v & 0xFFFF
-
-
 class AmigoBot:
     """One simulated robot on one set of walls."""
 
@@ -145,10 +140,3 @@ class AmigoBot:
         if self._clear < 0.0:
             self._clear = 0.0            # close to a wall: test exactly every step
         return hit
-
-    def sensor_world(self, i: int) -> tuple[float, float]:
-        """Where transducer ``i`` is now (mm, world frame)."""
-        t = self.cfg.sonar.transducers[i]
-        p = self.pose
-        c, s = math.cos(p.theta), math.sin(p.theta)
-        return p.x_mm + c * t.x_mm - s * t.y_mm, p.y_mm + s * t.x_mm + c * t.y_mm

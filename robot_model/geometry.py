@@ -13,12 +13,6 @@ import numpy as np
 EPS = 1e-12
 
 
-def polyline_segments(points: np.ndarray) -> np.ndarray:
-    """``(N, 2)`` polyline points -> ``(N - 1, 4)`` segments."""
-    p = np.asarray(points, dtype=float)
-    return np.hstack([p[:-1], p[1:]])
-
-
 def _nearest(R, dx, dy, wx, wy, ex, ey, max_t):
     """The nearest hit of each of ``R`` rays ``d`` against segments ``a + s e``, with
     ``w = a - origin`` (shapes broadcast to ``(R, S)``): ``(t, |sin grazing|)``."""

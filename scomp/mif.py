@@ -16,8 +16,7 @@ single addresses, ``[a..b]`` ranges, several data values after one address
 comments and ``%`` block comments.  Errors are :class:`UserError` naming
 the file and line.
 
-:func:`write_files_atomically` is :func:`scomp.fileio.atomic_write_all`
-(several files all or none), under the name its callers import.
+Files are written with :func:`scomp.fileio.atomic_write_all` (all or none).
 """
 from __future__ import annotations
 
@@ -26,7 +25,7 @@ from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
 from scomp.errors import UserError
-from scomp.fileio import atomic_write_all as write_files_atomically  # the name callers import
+from scomp.fileio import atomic_write_all
 
 DEPTH = 1024
 WIDTH = 16
@@ -119,7 +118,7 @@ def read_mif_board(path: str | Path) -> str | None:
 
 def write_mif(path: str | Path, words: Sequence[int], used: Iterable[int] | None = None,
               comments: Mapping[int, str] | None = None, board: str | None = None) -> None:
-    write_files_atomically({path: format_mif(words, used, comments, board=board)})
+    atomic_write_all({path: format_mif(words, used, comments, board=board)})
 
 
 # ------------------------------------------------------------------ reading

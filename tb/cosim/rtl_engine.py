@@ -70,7 +70,7 @@ def run_session_rtl(session, mif_path: Path, profile: str = "seed") -> dict:
             # module imported by default, which made Python code there about 3 x slower
             extra_env={"SCOMP_COSIM": json.dumps(cfg), "PYTHONUNBUFFERED": "1",
                        "COCOTB_REWRITE_ASSERTION_FILES": ""},
-            stop_time=f"{int(limit_s * 1000)}ms", vcd=dump, wave_opt=wave_opt,
+            stop_time=f"{int(limit_s * 1000)}ms", waves=dump, wave_opt=wave_opt,
             results_xml=out_dir / ".results.xml", log_file=log, quiet=True)
 
     try:

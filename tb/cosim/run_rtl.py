@@ -165,7 +165,7 @@ def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switch
                         "BOARD_PROFILE": profile, "DIVIDER_PHASE": phase},
             extra_env={"SCOMP_RUN": json.dumps(cfg)},
             stop_time=f"{int(stop_s(max_cycles, clk_hz) * 1000) + 1}ms",
-            vcd=dump, wave_opt=wave_opt, results_xml=work / "results.xml", log_file=log, quiet=True)
+            waves=dump, wave_opt=wave_opt, results_xml=work / "results.xml", log_file=log, quiet=True)
 
     res = program_run("RTL", "run-", "ghdl.log", keep, {"clk_hz": clk_hz, "max_cycles": max_cycles,
                                                          "switches": switches, "di": di}, simulate)

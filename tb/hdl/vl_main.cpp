@@ -26,7 +26,7 @@
 #endif
 
 // The model's own evaluation (what Vtop::eval() runs between its bookkeeping: a
-// deleter sweep and a message-queue flush, each taking a mutex, ~15 % of an edge
+// deleter sweep and a message-queue flush, each taking a mutex, on every edge
 // of the board). The clock loops call it directly for every edge after the first
 // eval(): the design has no dynamic objects and runs on this one thread, so
 // there is nothing to sweep or flush. Verilator 5 names it <prefix>___024root___eval.

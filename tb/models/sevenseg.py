@@ -20,7 +20,7 @@ Pure Python (no cocotb): usable by tests and by :mod:`tb.models.board_view`.
 """
 from __future__ import annotations
 
-__all__ = ["BLANK", "SEGMENT_BITS", "LIT", "SegmentError", "pattern_of", "decode", "decode_digits"]
+__all__ = ["BLANK", "SEGMENT_BITS", "LIT", "SegmentError", "pattern_of", "decode"]
 
 #: bit index of each segment on the pins
 SEGMENT_BITS: dict[str, int] = {s: i for i, s in enumerate("abcdefg")}
@@ -73,6 +73,3 @@ def decode(pins: object) -> str:
         raise SegmentError(f"segment pattern {value:07b} (lit: {lit}) is no hex digit") from None
 
 
-def decode_digits(digits: list[object]) -> str:
-    """Several digits, most significant first, as one string (SegmentError on any unknown one)."""
-    return "".join(decode(d) for d in digits)

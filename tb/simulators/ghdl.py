@@ -185,7 +185,6 @@ def run(
     extra_env: Mapping[str, str] | None = None,
     stop_time: str | None = None,
     waves: Path | None = None,
-    vcd: Path | None = None,
     wave_opt: Path | None = None,
     results_xml: Path | None = None,
     log_file: Path | None = None,
@@ -200,7 +199,7 @@ def run(
     ``extra_env`` is the bench's: it wins over the caller's environment
     (:func:`runner_test`). ``stop_time`` (e.g. ``"10ms"``) is a backstop so a
     hung bench ends; ``waves`` dumps the waveforms there (FST for ``.fst``,
-    VCD for ``.vcd``: :func:`wave_plusargs`; ``vcd`` is the older spelling),
+    VCD for ``.vcd``: :func:`wave_plusargs`),
     limited to the signals listed in ``wave_opt`` when given. ``log_file``
     takes the simulator's whole output instead of the terminal.
     """
@@ -211,8 +210,8 @@ def run(
     plusargs: list[str] = []
     if stop_time:
         plusargs.append(f"--stop-time={stop_time}")
-    if waves is not None or vcd is not None:
-        plusargs += wave_plusargs(waves if waves is not None else vcd, wave_opt)
+    if waves is not None:
+        plusargs += wave_plusargs(waves, wave_opt)
     # defaults (the caller's environment may override them), then the bench's own variables
     env = {"COCOTB_TRUST_INERTIAL_WRITES": "1"}
     if quiet:

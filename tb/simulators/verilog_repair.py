@@ -49,7 +49,7 @@ def vhdl_value(expr: str) -> str:
     m = re.fullmatch(r"\((\d+) downto 0 => '([01X])'\)", expr)
     if m:
         return f"{{{int(m.group(1)) + 1}{{1'b{m.group(2).lower()}}}}}"
-    raise UserError(f"tb/simulators/verilator.py: GHDL's netlist has a select default it cannot translate: {expr!r}")
+    raise UserError(f"tb/simulators/verilog_repair.py: GHDL's netlist has a select default it cannot translate: {expr!r}")
 
 
 def select_defaults(vhdl: str) -> dict[str, str]:
@@ -80,7 +80,7 @@ def add_case_defaults(text: str, defaults: dict[str, str]) -> str:
 
     text = _CASE_BLOCK.sub(fix, text)
     if missing:
-        raise UserError(f"tb/simulators/verilator.py: no default found for GHDL's case multiplexers {missing[:5]}")
+        raise UserError(f"tb/simulators/verilog_repair.py: no default found for GHDL's case multiplexers {missing[:5]}")
     return text
 
 
@@ -96,7 +96,7 @@ def signed_arith(text: str) -> str:
     left = re.findall(r"^.*; // (?:sdiv|srem|smul|smod)$", text, re.M)
     left = [line for line in left if "$signed(" not in line]
     if left:
-        raise UserError(f"tb/simulators/verilator.py: signed operations it cannot rewrite in GHDL's netlist: {left[:3]}")
+        raise UserError(f"tb/simulators/verilog_repair.py: signed operations it cannot rewrite in GHDL's netlist: {left[:3]}")
     return text
 
 

@@ -182,11 +182,6 @@ def add_clk_hz(p: argparse.ArgumentParser, default: int = DEFAULT_CLK_HZ) -> Non
                    help="the board clock (a multiple of 10000)")
 
 
-def add_jobs(p: argparse.ArgumentParser, default: int | str = 0) -> None:
-    p.add_argument("--jobs", type=int_in(0, JOBS_MAX), default=default, metavar="N",
-                   help="worker processes (0 = one per core)")
-
-
 def add_firmware(p: argparse.ArgumentParser, many: bool = False) -> None:
     if many:
         p.add_argument("--firmware", nargs="*", type=name, default=[], metavar="FILE",

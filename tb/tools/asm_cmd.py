@@ -39,9 +39,8 @@ def _outputs(args) -> dict[str, str | None]:
 
 
 def _asm_stdio(args) -> int:
-    from scomp import mif
     from scomp.asm import assemble, format_listing, format_symbols, read_source
-    from scomp.fileio import check_outputs
+    from scomp.fileio import atomic_write_all, check_outputs
     from tb.tools.progress import get_logger
 
     log = get_logger("asm")
@@ -60,7 +59,7 @@ def _asm_stdio(args) -> int:
         log.warning(w)
     texts = {"-o": prog.mif_text(), "--listing": format_listing(prog), "--symbols": format_symbols(prog)}
     if files:
-        mif.write_files_atomically({p: texts[flag] for flag, p in files.items()})
+        atomic_write_all({p: texts[flag] for flag, p in files.items()})
     for flag, where in outs.items():
         if where == STDIO:
             sys.stdout.write(texts[flag])

@@ -46,7 +46,7 @@ from pathlib import Path
 from scomp import ROOT
 from scomp.errors import UserError
 from tb.tools.args import BOARDS, JOBS_MAX, MANY_RUN_ENGINES as ENGINES, SEED_MAX
-from tb.tools.batch_jobs import KILL_GRACE_S, Job, execute, run_job, stop_all  # noqa: F401 (the batch's API)
+from tb.tools.batch_jobs import KILL_GRACE_S, Job, execute, run_job  # noqa: F401 (the batch's API)
 from tb.tools.progress import get_logger
 from tb.tools.table import cell, table
 

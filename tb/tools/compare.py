@@ -39,7 +39,7 @@ from typing import Sequence
 
 from scomp import ROOT
 from scomp.errors import UserError
-from tb.tools.compare_report import (COLUMNS, PRESETS, csv_text, markdown, plot_grid,  # noqa: F401 (its API)
+from tb.tools.compare_report import (COLUMNS, PRESETS, markdown,  # noqa: F401 (its API)
                                      rows_of, run_line, summary, write_outputs)
 from tb.tools.compare_variants import variant_course, variant_seeds, write_variants  # noqa: F401
 from tb.tools.progress import Progress, get_logger

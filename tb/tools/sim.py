@@ -17,6 +17,7 @@ from typing import Sequence
 
 from scomp import ROOT
 from scomp.errors import UserError
+from scomp.fileio import atomic_write_all
 from tb.tools.table import mmss, table
 
 DEFAULT_FIRMWARE = "firmware/wallfollow.asm"
@@ -56,7 +57,7 @@ def load_firmware(path: Path, mif_dir: Path) -> tuple[list[int], Path]:
     prog = assemble_file(path)
     out = mif_dir / (path.stem + ".mif")
     mif_dir.mkdir(parents=True, exist_ok=True)
-    mif.write_files_atomically({out: prog.mif_text()})
+    atomic_write_all({out: prog.mif_text()})
     return list(prog.words), out
 
 

@@ -112,8 +112,3 @@ def test_atomic_write_all_is_all_or_nothing(tmp_path):
         atomic_write_all({str(a): "X", f"{tmp_path}/./a.txt": "Y"})
     assert a.read_bytes() == b"\x00bytes"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt", "b.txt"]
-
-
-def test_mif_writer_is_the_fileio_one():
-    from scomp import mif
-    assert mif.write_files_atomically is atomic_write_all

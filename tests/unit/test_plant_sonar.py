@@ -163,6 +163,8 @@ def test_all_sensors_at_once_agree_with_one_at_a_time():
     alone = [float(m.true_range(np.array([i]), *pose)[0]) for i in range(8)]
     assert np.allclose(together, alone)
     assert np.isfinite(together).sum() >= 6
+    # the co-simulation's one-sensor path (fan_range): the same numbers bit for bit
+    assert [m.fan_range(i, *pose) for i in range(8)] == alone
 
 
 def test_noise_is_seeded():
