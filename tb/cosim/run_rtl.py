@@ -94,13 +94,12 @@ def stop_s(max_cycles: int, clk_hz: int) -> float:
     return min((max_cycles + 1000) / clk_hz + 2.0, MAX_SIM_S)
 
 
-def program_run(what: str, prefix: str, log_name: str, keep: bool, cfg: dict,
+def program_run(what: str, prefix: str, log_name: str, cfg: dict,
                 simulate: Callable[[Path, dict, Path], None]) -> dict:
     """Run a program in a new folder under build/run/ and return its result:
     ``simulate(work, cfg, log)`` runs the simulator with top_run's ``$SCOMP_RUN``
     config ``cfg`` (``"result"`` added: the file top_run writes). The folder is
-    removed after a good run unless ``keep`` (then ``"run_dir"`` names it), kept
-    and named in the error after a failed one. ``what`` names the engine in errors."""
+    removed after a good run, kept and named in the error after a failed one. ``what`` names the engine in errors."""
     RUN_DIR.mkdir(parents=True, exist_ok=True)
     work = Path(tempfile.mkdtemp(prefix=prefix, dir=RUN_DIR))
     log = work / log_name
@@ -118,19 +117,14 @@ def program_run(what: str, prefix: str, log_name: str, keep: bool, cfg: dict,
         if error:
             raise UserError(f"the {what} simulation failed: {error}; see {log}")
         ok = True
-        if keep:
-            res["run_dir"] = str(work)
-        else:
-            res.pop("lcd_violations", None)
         return res
     finally:
-        if ok and not keep:
+        if ok:
             shutil.rmtree(work, ignore_errors=True)
 
 
 def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switches: int = 0,
-                waves: str | None = None, *, board: str | int = "seed", phase: int = 0, di: int = 0,
-                keep: bool = False) -> dict:
+                waves: str | None = None, *, board: str | int = "seed", phase: int = 0, di: int = 0) -> dict:
     """Run ``words`` from reset on the RTL board; the ``scomp run --json`` dict with ``"board"``.
 
     ``board`` is the profile (course, seed, seed-fixed), ``phase`` the 10 Hz/10 kHz
@@ -167,7 +161,7 @@ def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switch
             stop_time=f"{int(stop_s(max_cycles, clk_hz) * 1000) + 1}ms",
             waves=dump, wave_opt=wave_opt, results_xml=work / "results.xml", log_file=log, quiet=True)
 
-    res = program_run("RTL", "run-", "ghdl.log", keep, {"clk_hz": clk_hz, "max_cycles": max_cycles,
+    res = program_run("RTL", "run-", "ghdl.log", {"clk_hz": clk_hz, "max_cycles": max_cycles,
                                                          "switches": switches, "di": di}, simulate)
     if dump is not None and dump.exists():
         wv.finish_dump(dump)

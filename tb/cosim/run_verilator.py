@@ -56,8 +56,7 @@ def build_board(clk_hz: int, profile: int = 1, phase: int = 0, kind: str = "coco
 
 
 def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switches: int = 0,
-                waves: str | None = None, *, board: str | int = "seed", phase: int = 0, di: int = 0,
-                keep: bool = False) -> dict:
+                waves: str | None = None, *, board: str | int = "seed", phase: int = 0, di: int = 0) -> dict:
     """Run ``words`` from reset on the Verilator board; the ``scomp run --json`` dict with ``"board"``."""
     if waves:
         raise UserError("--waves: the Verilator engine writes no waveforms; use --engine rtl (GHDL)")
@@ -73,5 +72,5 @@ def run_program(words: list[int], max_cycles: int, clk_hz: int = 100_000, switch
                       extra_env={"SCOMP_RUN": json.dumps(cfg)},
                       results_xml=work / "results.xml", log_file=log, quiet=True)
 
-    return program_run("Verilator", "run-vl-", "verilator.log", keep,
+    return program_run("Verilator", "run-vl-", "verilator.log",
                        {"clk_hz": clk_hz, "max_cycles": max_cycles, "switches": switches, "di": di}, simulate)

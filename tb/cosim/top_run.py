@@ -77,7 +77,6 @@ async def run_program(dut):
                 result["error"] = "the LCD controller stopped rewriting the display"
                 break
     result["board"] = read_view(dut)
-    result["lcd_violations"] = dut.lcd_violations_o.value.to_unsigned()
 
     atomic_write(Path(cfg["result"]), json.dumps(result))
     await Timer(1, unit="ns")
