@@ -134,8 +134,10 @@ begin
     end if;
   end process decode;
 
-  -- what shows: 16 characters of each line from the display shift on (spaces when off)
-  show : process (lcd_on_i, display_on, two_lines, shift, ddram)
+  -- what shows: 16 characters of each line from the display shift on (spaces when off;
+  -- display_on is false while LCD_ON is low: the power-off reset above, so the lines read
+  -- only the module's own state, which changes at E's falls and LCD_ON's changes only)
+  show : process (display_on, two_lines, shift, ddram)
     variable l1_v, l2_v : std_logic_vector(127 downto 0);
     variable a_v        : natural range 0 to 63;
   begin
@@ -143,7 +145,7 @@ begin
       a_v := shift + i;
       l1_v(127 - 8 * i downto 120 - 8 * i) := SPACE_c;
       l2_v(127 - 8 * i downto 120 - 8 * i) := SPACE_c;
-      if lcd_on_i = '1' and display_on then
+      if display_on then
         if two_lines then                       -- (shift + i) mod 40 on each line
           if a_v >= 40 then
             a_v := a_v - 40;

@@ -60,7 +60,11 @@ architecture sim of io_access_monitor is
   constant FIRST_c  : time := PERIOD_c - PERIOD_c / 2;  -- FIRST_c + k x PERIOD_c
 begin
   -- The clocked form: one process, its state in variables, and a signal assigned only
-  -- when it changes (no event per clock).
+  -- when it changes (no event per clock). Written for the netlist Verilator runs (every
+  -- operation below is evaluated at every clock there, taken or not): the counters are
+  -- 32-bit unsigned (one add each, wrapping at 2^32 by themselves) and the table lookup a
+  -- shift of mapped_i (GHDL keeps it one ">>"; an index into mapped_i became a 256-way mux
+  -- tree, a third of the board's clock).
   clocked_form : if not EVENTS generate
   watch : process (clk_i)
     -- clocks of the current instruction that have ended: 1 after its FETCH, 2 after DECODE,
@@ -69,12 +73,13 @@ begin
     variable inst_pc_v : std_logic_vector(9 downto 0) := (others => '0');   -- the instruction's address
     variable strobe_v, write_v : std_logic := '0';  -- the rebuilt strobe of the clock that ends here
     variable shown_v   : std_logic := '0';          -- strobe_v as io_cycle_o shows it
-    -- the edge count as two 16-bit halves (integers: cheap in GHDL)
-    variable edge_lo_v, edge_hi_v   : natural range 0 to 65535 := 0;
-    variable count_lo_v, count_hi_v : natural range 0 to 65535 := 0;
-    variable step_v  : std_logic := '0';
-    variable first_v : boolean := false;            -- this step's first access is latched
-    variable op_v    : opcode_t;
+    variable edge_v    : unsigned(31 downto 0) := (others => '0');   -- this edge's number
+    variable count_v   : unsigned(31 downto 0) := (others => '0');
+    variable step_v    : std_logic := '0';
+    variable first_v   : boolean := false;          -- this step's first access is latched
+    variable op_v      : opcode_t;
+    variable device_v  : unsigned(255 downto 0);    -- mapped_i from IR's address down
+    variable none_v    : boolean;                   -- an access with no device at this edge
   begin
     if rising_edge(clk_i) then
       if step_i /= step_v then                      -- a new plant step from this edge on
@@ -99,17 +104,17 @@ begin
         io_write_o <= write_v;
       end if;
       -- its access, unless this edge resets SCOMP (the devices are reset with it)
-      if rstn_i = '1' and strobe_v = '1' and mapped_i(to_integer(unsigned(ir_i(7 downto 0)))) /= '1' then
-        if count_lo_v = 65535 then
-          count_lo_v := 0;
-          count_hi_v := (count_hi_v + 1) mod 65536;
-        else
-          count_lo_v := count_lo_v + 1;
-        end if;
-        count_o <= std_logic_vector(to_unsigned(count_hi_v, 16)) & std_logic_vector(to_unsigned(count_lo_v, 16));
+      none_v := false;
+      if rstn_i = '1' and strobe_v = '1' then
+        device_v := shift_right(unsigned(mapped_i), to_integer(unsigned(ir_i(7 downto 0))));
+        none_v   := device_v(0) /= '1';
+      end if;
+      if none_v then
+        count_v := count_v + 1;
+        count_o <= std_logic_vector(count_v);
         if not first_v then
           first_v := true;
-          first_edge_o <= std_logic_vector(to_unsigned(edge_hi_v, 16)) & std_logic_vector(to_unsigned(edge_lo_v, 16));
+          first_edge_o <= std_logic_vector(edge_v);
           first_pc_o   <= inst_pc_v;
           first_addr_o <= ir_i(7 downto 0);
           first_out_o  <= write_v;
@@ -124,12 +129,7 @@ begin
       elsif clocks_v /= 0 and clocks_v /= 4 then
         clocks_v := clocks_v + 1;
       end if;
-      if edge_lo_v = 65535 then                     -- the next edge's number
-        edge_lo_v := 0;
-        edge_hi_v := (edge_hi_v + 1) mod 65536;
-      else
-        edge_lo_v := edge_lo_v + 1;
-      end if;
+      edge_v := edge_v + 1;                         -- the next edge's number
     end if;
   end process watch;
   end generate clocked_form;

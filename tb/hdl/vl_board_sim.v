@@ -240,9 +240,26 @@ module `BOARD_LIVE (
     .cfg_tick_clocks_i(cfg_tick_clocks), .cfg_period_clocks_i(cfg_period_clocks),
     .cfg_phase_i(cfg_phase_r), .cfg_tick_phase_i(cfg_tick_phase));
 
+  // The HD44780 model takes RS, RW and D at E's fall. Fed the board's pins themselves, its
+  // next-state logic (the DDRAM's 128 write multiplexers, GHDL's netlist) reads nets of the
+  // board's clock, and Verilator evaluates it at every board clock: half of the board's
+  // work per clock at 12.5 MHz (callgrind, docs/verilator.md). It is fed instead copies of
+  // the pins taken at each change of E, E's own copy with them: the model's E falls in the
+  // same evaluation, one scheduling round after the pin, and sees RS/RW/D as they were at
+  // that fall, as board_sim.vhd's model sees the pins; its logic now runs at E's changes
+  // only.
+  reg       lcd_en_m = 1'b0, lcd_rs_m = 1'b0, lcd_rw_m = 1'b0;
+  reg [7:0] lcd_data_m = 8'd0;
+  always @(edge lcd_en_o) begin
+    lcd_en_m   <= lcd_en_o;
+    lcd_rs_m   <= lcd_rs_o;
+    lcd_rw_m   <= lcd_rw_o;
+    lcd_data_m <= lcd_data_o;
+  end
+
   hd44780_model lcd_module (
-    .lcd_on_i(lcd_on_o), .lcd_rs_i(lcd_rs_o), .lcd_rw_i(lcd_rw_o), .lcd_en_i(lcd_en_o),
-    .lcd_data_i(lcd_data_o), .line1_o(lcd_line1_o), .line2_o(lcd_line2_o),
+    .lcd_on_i(lcd_on_o), .lcd_rs_i(lcd_rs_m), .lcd_rw_i(lcd_rw_m), .lcd_en_i(lcd_en_m),
+    .lcd_data_i(lcd_data_m), .line1_o(lcd_line1_o), .line2_o(lcd_line2_o),
     .writes_o(lcd_writes_o), .violations_o(lcd_violations_o));
 
   // ------------------------------------------------------------ LCD frames
