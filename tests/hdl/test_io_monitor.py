@@ -1,8 +1,8 @@
-"""The IO-access monitor (tb/hdl/io_access_monitor.vhd): its strobe, rebuilt from de2_top's
-observation ports (fetch, IR, PC, the reset), is SCOMP's own io_cycle/io_write clock for
-clock, through resets at any clock of an instruction; its count is the one SCOMP's own
-strobe gives; its event form (GHDL's board_sim) gives the clocked form's outputs (the
-Verilator engine's); each step's first access lies in its step. The bench:
+"""The IO-access monitor (tb/hdl/io_access_monitor.vhd), which knows SCOMP's IO accesses from
+de2_top's observation ports (fetch, IR, PC, the reset): clock for clock, through resets at
+any clock of an instruction, its count is the one SCOMP's own io_cycle/io_write strobe
+gives; its event form (GHDL's board_sim) gives the fetch form's outputs (the Verilator
+engine's); each step's first access lies in its step. The bench:
 tb/hdl/io_monitor_bench.vhd, driven by tb/benches/io_monitor_check.py. The engines' agreement
 with the ISS on a whole run: tests/system/test_student_slips.py."""
 from __future__ import annotations
@@ -43,7 +43,7 @@ ToOut:  DW      &H0400
 
 
 @pytest.mark.simulator_required
-def test_the_rebuilt_strobe_is_scomps_and_both_forms_agree(tmp_path) -> None:
+def test_the_count_is_scomps_strobes_and_both_forms_agree(tmp_path) -> None:
     from tb.simulators import ghdl
 
     prog = assemble(PROGRAM, "io_monitor.asm")
