@@ -3,13 +3,12 @@
 -- address where no device answers on the run's board, for the co-simulation engines
 -- (tb/cosim/io_monitor.py, the same record the ISS engine keeps).
 --
--- The IO strobe (rtl/scomp.vhd's io_cycle_o/io_write_o, internal to de2_top) is known
--- from de2_top's observation ports: an IN (3 clocks) and an OUT (4 clocks) strobe in
--- their last clock, so an access ends at the edge where the next FETCH begins (fetch_o
--- rises), IR still holding it; the access counts if no edge since its own FETCH began
--- saw rstn_i low (SCOMP goes to RESET at such an edge). tests/hdl/test_io_monitor.py
--- checks the count against SCOMP's own strobe through resets at any clock of an
--- instruction, and the two forms below against each other.
+-- The IO strobe (rtl/scomp.vhd's io_cycle_o/io_write_o, internal to de2_top) is rebuilt
+-- from de2_top's observation ports: fetch_o is high in each FETCH clock, IR holds the
+-- instruction from the end of DECODE on, so an IN's strobe is the 3rd clock after a FETCH
+-- began (IR = IN) and an OUT's the 4th (IR = OUT); a clock whose edge sees rstn_i low ends
+-- the instruction (SCOMP goes to RESET there). io_cycle_o/io_write_o give the rebuilt
+-- strobe (tests/hdl/test_io_monitor.py checks it against SCOMP's own, clock for clock).
 --
 -- Which addresses have a device: mapped_i, written once by the harness from
 -- scomp/board_map.py (UnmappedIo.mapped_hex(): bit a = a device answers at address a on
@@ -30,11 +29,11 @@ use work.scomp_pkg.all;
 
 entity io_access_monitor is
   generic (
-    -- false: the fetch form (GHDL converts it for the Verilator engine: no decision at a
-    -- clock without a FETCH). true: the event form for GHDL (board_sim), woken by fetch_i and
-    -- rstn_i only, the edge from the simulated time (rising edge k at CLK_HZ's half period
-    -- + k periods, as board_sim's clock). The same outputs (tests/hdl/test_io_monitor.py
-    -- runs both on one bus)
+    -- false: the clocked form (a register update per clock; GHDL converts it for the Verilator
+    -- engine). true: the event form for GHDL (board_sim), woken by fetch_i and rstn_i only
+    -- (about a quarter of the clocked form's process wakes), the edge from the simulated time
+    -- (rising edge k at CLK_HZ's half period + k periods, as board_sim's clock); the same
+    -- outputs but io_cycle_o/io_write_o (tests/hdl/test_io_monitor.py runs both on one bus)
     EVENTS : boolean  := false;
     CLK_HZ : positive := 100_000     -- the event form only
   );
@@ -46,6 +45,8 @@ entity io_access_monitor is
     pc_i         : in  std_logic_vector(9 downto 0);     -- de2_top's pc_o
     mapped_i     : in  std_logic_vector(255 downto 0);   -- bit a: a device at IO address a
     step_i       : in  std_logic;                        -- toggled at each plant step boundary
+    io_cycle_o   : out std_logic := '0';                 -- the rebuilt strobe, one clock late: SCOMP's
+    io_write_o   : out std_logic := '0';                 -- io_cycle_o/io_write_o in the clock before
     count_o      : out std_logic_vector(31 downto 0) := (others => '0');
     first_edge_o : out std_logic_vector(31 downto 0) := (others => '0');
     first_pc_o   : out std_logic_vector(9 downto 0)  := (others => '0');
@@ -58,101 +59,94 @@ architecture sim of io_access_monitor is
   constant PERIOD_c : time := 1 sec / CLK_HZ;        -- board_sim's clock: rising edge k at
   constant FIRST_c  : time := PERIOD_c - PERIOD_c / 2;  -- FIRST_c + k x PERIOD_c
 begin
-  -- The fetch form (the Verilator engine's, converted by GHDL): the event form's rule on
-  -- clocks of its own. A FETCH begins (fetch_i rises) at the edge that ends the last clock
-  -- of the instruction before it, which for an IN or an OUT is its strobe clock. Verilator
-  -- evaluates a converted net at every edge of the clocks whose registers it reads: so at
-  -- every board clock only the edge count and the reset count below run; at each rise of
-  -- fetch_i (once an instruction) `ends` copies what the decision needs, and `decide`
-  -- decides on those copies at the rise of `armed` (high from that rise of fetch_i to its
-  -- fall). Read at every board clock instead, the same decision cost 15 % of the board's
-  -- work per clock at 12.5 MHz (callgrind, docs/verilator.md).
-  fetch_form : if not EVENTS generate
-    signal edges_r     : unsigned(31 downto 0) := (others => '0');  -- rising edges of clk_i so far
-    signal resets_r    : unsigned(31 downto 0) := (others => '0');  -- resets SCOMP has seen (edges that saw rstn_i fall)
-    signal rstn_seen_r : std_logic := '1';        -- rstn_i at the last edge (power-on counts as a reset)
-    -- at the last rise of fetch_i: IR (the instruction that ended), PC (one past it), the edge
-    -- count (the rise's edge + 1), the step's toggle, the reset count; the count at the rise before
-    signal ir_c        : std_logic_vector(15 downto 0) := (others => '0');
-    signal pc_c        : std_logic_vector(9 downto 0)  := (others => '0');
-    signal edges_c     : unsigned(31 downto 0) := (others => '0');
-    signal step_c      : std_logic := '0';
-    signal resets_c, resets_before_c : unsigned(31 downto 0) := (others => '0');
-    signal fetched_c, fetched_before_c : boolean := false;    -- a FETCH began since power-on (before the last)
-    signal armed_set, armed_clr : std_logic := '0';
-    signal armed       : std_logic;
+  -- The clocked form: one process, its state in variables, and a signal assigned only
+  -- when it changes (no event per clock). Written for the netlist Verilator runs, where
+  -- every operation below is evaluated at every board clock, taken or not: the counters are
+  -- 32-bit unsigned (one add each, wrapping at 2^32 by themselves) and the table lookup
+  -- a word of mapped_i, then a bit of it by a 32-bit shift (an index into all 256 bits
+  -- became a 256-way multiplexer tree or a 256-bit shift there). Measured (callgrind,
+  -- docs/verilator.md): the board with this monitor costs about a tenth more per clock
+  -- than without it; a form deciding only at each FETCH, on clocks derived from fetch_i,
+  -- cost more (Verilator's extra scheduling rounds).
+  clocked_form : if not EVENTS generate
+  watch : process (clk_i)
+    -- clocks of the current instruction that have ended: 1 after its FETCH, 2 after DECODE,
+    -- ... (4 = 4 or more); 0 after a reset, until the next FETCH ends
+    variable clocks_v  : natural range 0 to 4 := 0;
+    variable inst_pc_v : std_logic_vector(9 downto 0) := (others => '0');   -- the instruction's address
+    variable strobe_v, write_v : std_logic := '0';  -- the rebuilt strobe of the clock that ends here
+    variable shown_v   : std_logic := '0';          -- strobe_v as io_cycle_o shows it
+    variable edge_v    : unsigned(31 downto 0) := (others => '0');   -- this edge's number
+    variable count_v   : unsigned(31 downto 0) := (others => '0');
+    variable step_v    : std_logic := '0';
+    variable first_v   : boolean := false;          -- this step's first access is latched
+    variable op_v      : opcode_t;
+    variable word_v    : std_logic_vector(31 downto 0);   -- the word of mapped_i with IR's address
+    variable device_v  : unsigned(31 downto 0);     -- that word from IR's address down
+    variable none_v    : boolean;                   -- an access with no device at this edge
   begin
-    count_clocks : process (clk_i)
-    begin
-      if rising_edge(clk_i) then
-        edges_r <= edges_r + 1;
-        if rstn_i /= '1' and rstn_seen_r = '1' then   -- SCOMP resets at this edge
-          resets_r <= resets_r + 1;
-        end if;
-        rstn_seen_r <= rstn_i;
+    if rising_edge(clk_i) then
+      if step_i /= step_v then                      -- a new plant step from this edge on
+        step_v  := step_i;
+        first_v := false;
       end if;
-    end process count_clocks;
-
-    -- a reset whose fall SCOMP sees at the edge where fetch_i rises counts after it (the
-    -- instruction ended first: as the event form's); resets_r moves one edge after rstn_i
-    ends : process (fetch_i)
-    begin
-      if rising_edge(fetch_i) then
-        ir_c             <= ir_i;
-        pc_c             <= pc_i;
-        edges_c          <= edges_r;
-        step_c           <= step_i;
-        resets_c         <= resets_r;
-        resets_before_c  <= resets_c;
-        fetched_c        <= true;
-        fetched_before_c <= fetched_c;
-        armed_set        <= not armed_clr;
-      end if;
-    end process ends;
-
-    disarm : process (fetch_i)
-    begin
-      if falling_edge(fetch_i) then
-        armed_clr <= armed_set;
-      end if;
-    end process disarm;
-    armed <= armed_set xor armed_clr;
-
-    decide : process (armed)
-      variable count_v  : unsigned(31 downto 0) := (others => '0');
-      variable step_v   : std_logic := '0';
-      variable first_v  : boolean := false;          -- this step's first access is latched
-      variable op_v     : opcode_t;
-      variable device_v : unsigned(255 downto 0);    -- mapped_i from IR's address down
-    begin
-      if rising_edge(armed) then
-        op_v := to_integer(unsigned(ir_c(15 downto 10)));
-        -- the instruction ran whole: it had a FETCH of its own and no reset since then
-        if fetched_before_c and resets_c = resets_before_c and (op_v = OP_IN_c or op_v = OP_OUT_c) then
-          device_v := shift_right(unsigned(mapped_i), to_integer(unsigned(ir_c(7 downto 0))));
-          if device_v(0) /= '1' then
-            if step_c /= step_v then                 -- the first access of a new plant step
-              step_v  := step_c;
-              first_v := false;
-            end if;
-            count_v := count_v + 1;
-            count_o <= std_logic_vector(count_v);
-            if not first_v then
-              first_v := true;
-              first_edge_o <= std_logic_vector(edges_c - 1);
-              first_pc_o   <= std_logic_vector(unsigned(pc_c) - 1);   -- FETCH counted PC past it
-              first_addr_o <= ir_c(7 downto 0);
-              if op_v = OP_OUT_c then
-                first_out_o <= '1';
-              else
-                first_out_o <= '0';
-              end if;
-            end if;
-          end if;
+      -- the clock that ends at this edge (IR and clocks_v as they were in it): an IO strobe?
+      strobe_v := '0';
+      write_v  := '0';
+      if clocks_v = 2 or clocks_v = 3 then          -- IR holds the instruction (loaded at DECODE's end)
+        op_v := to_integer(unsigned(ir_i(15 downto 10)));
+        if clocks_v = 2 and op_v = OP_IN_c then
+          strobe_v := '1';
+        elsif clocks_v = 3 and op_v = OP_OUT_c then
+          strobe_v := '1';
+          write_v  := '1';
         end if;
       end if;
-    end process decide;
-  end generate fetch_form;
+      if strobe_v /= shown_v then
+        shown_v := strobe_v;
+        io_cycle_o <= strobe_v;
+        io_write_o <= write_v;
+      end if;
+      -- its access, unless this edge resets SCOMP (the devices are reset with it)
+      none_v := false;
+      if rstn_i = '1' and strobe_v = '1' then
+        case ir_i(7 downto 5) is
+          when "000"  => word_v := mapped_i(31 downto 0);
+          when "001"  => word_v := mapped_i(63 downto 32);
+          when "010"  => word_v := mapped_i(95 downto 64);
+          when "011"  => word_v := mapped_i(127 downto 96);
+          when "100"  => word_v := mapped_i(159 downto 128);
+          when "101"  => word_v := mapped_i(191 downto 160);
+          when "110"  => word_v := mapped_i(223 downto 192);
+          when others => word_v := mapped_i(255 downto 224);
+        end case;
+        device_v := shift_right(unsigned(word_v), to_integer(unsigned(ir_i(4 downto 0))));
+        none_v   := device_v(0) /= '1';
+      end if;
+      if none_v then
+        count_v := count_v + 1;
+        count_o <= std_logic_vector(count_v);
+        if not first_v then
+          first_v := true;
+          first_edge_o <= std_logic_vector(edge_v);
+          first_pc_o   <= inst_pc_v;
+          first_addr_o <= ir_i(7 downto 0);
+          first_out_o  <= write_v;
+        end if;
+      end if;
+      -- the instruction's clocks after this edge
+      if rstn_i /= '1' then
+        clocks_v := 0;
+      elsif fetch_i = '1' then
+        clocks_v  := 1;
+        inst_pc_v := pc_i;
+      elsif clocks_v /= 0 and clocks_v /= 4 then
+        clocks_v := clocks_v + 1;
+      end if;
+      edge_v := edge_v + 1;                         -- the next edge's number
+    end if;
+  end process watch;
+  end generate clocked_form;
 
   -- The event form (GHDL): a FETCH begins (fetch_i rises) at the edge that ends the last
   -- clock of the instruction before it, which for an IN or an OUT is its strobe clock; it

@@ -105,7 +105,7 @@ begin
     generic map (EVENTS => IO_EVENTS, CLK_HZ => CLK_HZ)
     port map (
       clk_i => clk_i, rstn_i => rstn_o, fetch_i => fetch_o, ir_i => ir_o, pc_i => pc_o,
-      mapped_i => io_mapped_i, step_i => io_step_i,
+      mapped_i => io_mapped_i, step_i => io_step_i, io_cycle_o => open, io_write_o => open,
       count_o => io_unmapped_o, first_edge_o => io_first_edge_o, first_pc_o => io_first_pc_o,
       first_addr_o => io_first_addr_o, first_out_o => io_first_out_o
     );

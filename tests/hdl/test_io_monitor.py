@@ -1,8 +1,8 @@
-"""The IO-access monitor (tb/hdl/io_access_monitor.vhd), which knows SCOMP's IO accesses from
-de2_top's observation ports (fetch, IR, PC, the reset): clock for clock, through resets at
-any clock of an instruction, its count is the one SCOMP's own io_cycle/io_write strobe
-gives; its event form (GHDL's board_sim) gives the fetch form's outputs (the Verilator
-engine's); each step's first access lies in its step. The bench:
+"""The IO-access monitor (tb/hdl/io_access_monitor.vhd): its strobe, rebuilt from de2_top's
+observation ports (fetch, IR, PC, the reset), is SCOMP's own io_cycle/io_write clock for
+clock, through resets at any clock of an instruction; its count is the one SCOMP's own
+strobe gives; its event form (GHDL's board_sim) gives the clocked form's outputs (the
+Verilator engine's); each step's first access lies in its step. The bench:
 tb/hdl/io_monitor_bench.vhd, driven by tb/benches/io_monitor_check.py. The engines' agreement
 with the ISS on a whole run: tests/system/test_student_slips.py."""
 from __future__ import annotations
@@ -42,8 +42,14 @@ ToOut:  DW      &H0400
 """
 
 
+#: a table of 256 bits whose eight 32-bit words all differ (the clocked form looks an
+#: address up as a word, then a bit of it: a wrong word or bit shows in the counts)
+SCRAMBLED_TABLE = "".join(f"{(0x9E3779B9 * (k + 1)) & 0xFFFFFFFF:08x}" for k in range(8))
+
+
 @pytest.mark.simulator_required
-def test_the_count_is_scomps_strobes_and_both_forms_agree(tmp_path) -> None:
+@pytest.mark.parametrize("table", ["seed", "scrambled"])
+def test_the_rebuilt_strobe_is_scomps_and_both_forms_agree(tmp_path, table: str) -> None:
     from tb.simulators import ghdl
 
     prog = assemble(PROGRAM, "io_monitor.asm")
@@ -55,7 +61,7 @@ def test_the_count_is_scomps_strobes_and_both_forms_agree(tmp_path) -> None:
     result = tmp_path / "result.json"
     clk_hz, clocks = 100_000, 200_000
     cfg = {"result": str(result), "clk_hz": clk_hz, "clocks": clocks, "step_clocks": 500, "seed": 2031,
-           "mapped": UnmappedIo("seed", clk_hz, 500).mapped_hex()}
+           "mapped": UnmappedIo("seed", clk_hz, 500).mapped_hex() if table == "seed" else SCRAMBLED_TABLE}
     try:
         ghdl.run("io_monitor_bench", "io_monitor_bench", "tb.benches.io_monitor_check",
                  parameters={"MEM_INIT_FILE": str(mif), "CLK_HZ": clk_hz},
@@ -69,6 +75,8 @@ def test_the_count_is_scomps_strobes_and_both_forms_agree(tmp_path) -> None:
     assert r["resets"] > 100
     assert r["count"] == r["count_events"] == r["expected"] > 10_000
     assert r["strobes"] > r["count"] * 1.5                    # the mapped ones are not counted
+    if table != "seed":
+        return
     mon = UnmappedIo("seed", clk_hz, 500)
     for step in r["steps"]:
         mon.take_step(*step)                                 # each step's first lies in its step
