@@ -100,6 +100,10 @@ module board_sim (
   wire [9:0]   pc_w;
   wire [127:0] lcd_line1_w, lcd_line2_w;
   wire [31:0]  lcd_writes_w, cycles_w, instructions_w;
+  wire [31:0]  io_unmapped_w, io_first_edge_w;
+  wire [9:0]   io_first_pc_w;
+  wire [7:0]   io_first_addr_w;
+  wire         io_first_out_w;
   board_live live (.*,
     .ledr_o(ledr_w), .ledg_o(ledg_w), .hex0_o(hex0_w), .hex1_o(hex1_w), .hex2_o(hex2_w), .hex3_o(hex3_w),
     .hex4_o(hex4_w), .hex5_o(hex5_w), .hex6_o(hex6_w), .hex7_o(hex7_w), .lcd_rs_o(lcd_rs_w),
@@ -109,19 +113,23 @@ module board_sim (
     .rvel_o(rvel_w), .sonaren_o(sonaren_w), .sonar_phase_o(sonar_phase_w), .sonar_active_o(sonar_active_w),
     .sonar_pings_o(sonar_pings_w), .rstn_o(rstn_w), .pc_o(pc_w), .ac_o(ac_w), .ir_o(ir_w), .fetch_o(fetch_w),
     .halt_o(halt_w), .lcd_line1_o(lcd_line1_w), .lcd_line2_o(lcd_line2_w), .lcd_frames_o(lcd_frames_w),
-    .lcd_writes_o(lcd_writes_w), .cycles_o(cycles_w), .instructions_o(instructions_w), .done_o(done_w));
+    .lcd_writes_o(lcd_writes_w), .cycles_o(cycles_w), .instructions_o(instructions_w), .done_o(done_w),
+    .io_unmapped_o(io_unmapped_w), .io_first_edge_o(io_first_edge_w), .io_first_pc_o(io_first_pc_w),
+    .io_first_addr_o(io_first_addr_w), .io_first_out_o(io_first_out_w));
   `define BOARD_SAMPLED {ledr_w, ledg_w, hex0_w, hex1_w, hex2_w, hex3_w, hex4_w, hex5_w, hex6_w, hex7_w, \
     lcd_rs_w, lcd_en_w, lcd_data_w, sonar_sel_w, sonar_init_w, lpwm_duty_w, lpwm_dir_w, rpwm_duty_w, \
     rpwm_dir_w, watchdog_toggles_w, lvelcmd_w, rvelcmd_w, lvel_w, rvel_w, sonaren_w, sonar_phase_w, \
     sonar_active_w, sonar_pings_w, rstn_w, pc_w, ac_w, ir_w, fetch_w, halt_w, lcd_line1_w, lcd_line2_w, \
-    lcd_frames_w, lcd_writes_w, cycles_w, instructions_w, done_w}
+    lcd_frames_w, lcd_writes_w, cycles_w, instructions_w, done_w, io_unmapped_w, io_first_edge_w, \
+    io_first_pc_w, io_first_addr_w, io_first_out_w}
   reg [$bits(`BOARD_SAMPLED)-1:0] sampled = '0;
   always @(edge sample_i) sampled <= `BOARD_SAMPLED;
   assign {ledr_o, ledg_o, hex0_o, hex1_o, hex2_o, hex3_o, hex4_o, hex5_o, hex6_o, hex7_o,
     lcd_rs_o, lcd_en_o, lcd_data_o, sonar_sel_o, sonar_init_o, lpwm_duty_o, lpwm_dir_o, rpwm_duty_o,
     rpwm_dir_o, watchdog_toggles_o, lvelcmd_o, rvelcmd_o, lvel_o, rvel_o, sonaren_o, sonar_phase_o,
     sonar_active_o, sonar_pings_o, rstn_o, pc_o, ac_o, ir_o, fetch_o, halt_o, lcd_line1_o, lcd_line2_o,
-    lcd_frames_o, lcd_writes_o, cycles_o, instructions_o, done_o} = sampled;
+    lcd_frames_o, lcd_writes_o, cycles_o, instructions_o, done_o, io_unmapped_o, io_first_edge_o,
+    io_first_pc_o, io_first_addr_o, io_first_out_o} = sampled;
 endmodule
 `define BOARD_LIVE board_live
 `else
