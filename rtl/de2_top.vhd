@@ -58,6 +58,8 @@ entity de2_top is
     ac_o           : out std_logic_vector(15 downto 0);
     ir_o           : out std_logic_vector(15 downto 0);
     fetch_o        : out std_logic;
+    io_cycle_o     : out std_logic;                      -- SCOMP's IO strobe (io_cycle/io_write)
+    io_write_o     : out std_logic;
     halt_o         : out std_logic;
     dbg_clk_i      : in  std_logic;                      -- memory peek (test benches): RAM port B
     dbg_addr_i     : in  std_logic_vector(9 downto 0);
@@ -93,6 +95,8 @@ architecture rtl of de2_top is
   signal watchdog  : std_logic;
 begin
   rstn_o <= rstn;
+  io_cycle_o <= io_cycle;
+  io_write_o <= io_write;
 
   -- LEDR17 shows the WATCHDOG line ("LEDR[17] indicates that the watchdog timer is being
   -- toggled successfully, and it should mimic the condition of the green LED on the robot",

@@ -3,12 +3,14 @@
 -- address where no device answers on the run's board, for the co-simulation engines
 -- (tb/cosim/io_monitor.py, the same record the ISS engine keeps).
 --
--- The IO strobe (rtl/scomp.vhd's io_cycle_o/io_write_o, internal to de2_top) is rebuilt
--- from de2_top's observation ports: fetch_o is high in each FETCH clock, IR holds the
--- instruction from the end of DECODE on, so an IN's strobe is the 3rd clock after a FETCH
--- began (IR = IN) and an OUT's the 4th (IR = OUT); a clock whose edge sees rstn_i low ends
--- the instruction (SCOMP goes to RESET there). io_cycle_o/io_write_o give the rebuilt
--- strobe (tests/hdl/test_io_monitor.py checks it against SCOMP's own, clock for clock).
+-- SCOMP's IO accesses: the clocked form (the Verilator engine's) reads SCOMP's own strobe
+-- (rtl/scomp.vhd's io_cycle_o/io_write_o, which de2_top shows as observation ports); the
+-- event form (GHDL's board_sim, woken by fetch_i and rstn_i only) knows them from de2_top's
+-- other observation ports: an IN (3 clocks) and an OUT (4 clocks) strobe in their last
+-- clock, so an access ends at the edge where the next FETCH begins (fetch_o rises), IR
+-- still holding it, and it counts if no edge since its own FETCH began saw rstn_i low
+-- (SCOMP goes to RESET at such an edge). tests/hdl/test_io_monitor.py checks both forms
+-- against SCOMP's own strobe through resets at any clock of an instruction.
 --
 -- Which addresses have a device: mapped_i, written once by the harness from
 -- scomp/board_map.py (UnmappedIo.mapped_hex(): bit a = a device answers at address a on
@@ -29,11 +31,11 @@ use work.scomp_pkg.all;
 
 entity io_access_monitor is
   generic (
-    -- false: the clocked form (a register update per clock; GHDL converts it for the Verilator
-    -- engine). true: the event form for GHDL (board_sim), woken by fetch_i and rstn_i only
-    -- (about a quarter of the clocked form's process wakes), the edge from the simulated time
-    -- (rising edge k at CLK_HZ's half period + k periods, as board_sim's clock); the same
-    -- outputs but io_cycle_o/io_write_o (tests/hdl/test_io_monitor.py runs both on one bus)
+    -- false: the clocked form (GHDL converts it for the Verilator engine: written for the
+    -- netlist Verilator evaluates at every board clock, so as little as can be). true: the
+    -- event form for GHDL (board_sim), woken by fetch_i and rstn_i only, the edge from the
+    -- simulated time (rising edge k at CLK_HZ's half period + k periods, as board_sim's
+    -- clock). The same outputs (tests/hdl/test_io_monitor.py runs both on one bus)
     EVENTS : boolean  := false;
     CLK_HZ : positive := 100_000     -- the event form only
   );
@@ -43,10 +45,10 @@ entity io_access_monitor is
     fetch_i      : in  std_logic;                        -- de2_top's fetch_o
     ir_i         : in  std_logic_vector(15 downto 0);    -- de2_top's ir_o
     pc_i         : in  std_logic_vector(9 downto 0);     -- de2_top's pc_o
+    io_cycle_i   : in  std_logic := '0';                 -- de2_top's io_cycle_o/io_write_o: SCOMP's
+    io_write_i   : in  std_logic := '0';                 -- strobe (the clocked form reads only these)
     mapped_i     : in  std_logic_vector(255 downto 0);   -- bit a: a device at IO address a
     step_i       : in  std_logic;                        -- toggled at each plant step boundary
-    io_cycle_o   : out std_logic := '0';                 -- the rebuilt strobe, one clock late: SCOMP's
-    io_write_o   : out std_logic := '0';                 -- io_cycle_o/io_write_o in the clock before
     count_o      : out std_logic_vector(31 downto 0) := (others => '0');
     first_edge_o : out std_logic_vector(31 downto 0) := (others => '0');
     first_pc_o   : out std_logic_vector(9 downto 0)  := (others => '0');
@@ -68,80 +70,47 @@ begin
   -- docs/verilator.md): the board with this monitor costs about a tenth more per clock
   -- than without it; a form deciding only at each FETCH, on clocks derived from fetch_i,
   -- cost more (Verilator's extra scheduling rounds).
+  -- The clocked form: the strobe clock ending at this edge, looked up. Verilator evaluates
+  -- all of it at every board clock, taken or not (docs/verilator.md): the counters are
+  -- 32-bit unsigned (one add each, wrapping at 2^32 by themselves) and the table lookup a
+  -- word of mapped_i, then a bit of it by a 32-bit shift (an index into all 256 bits
+  -- became a 256-way multiplexer tree or a 256-bit shift there).
   clocked_form : if not EVENTS generate
   watch : process (clk_i)
-    -- clocks of the current instruction that have ended: 1 after its FETCH, 2 after DECODE,
-    -- ... (4 = 4 or more); 0 after a reset, until the next FETCH ends
-    variable clocks_v  : natural range 0 to 4 := 0;
-    variable inst_pc_v : std_logic_vector(9 downto 0) := (others => '0');   -- the instruction's address
-    variable strobe_v, write_v : std_logic := '0';  -- the rebuilt strobe of the clock that ends here
-    variable shown_v   : std_logic := '0';          -- strobe_v as io_cycle_o shows it
-    variable edge_v    : unsigned(31 downto 0) := (others => '0');   -- this edge's number
-    variable count_v   : unsigned(31 downto 0) := (others => '0');
-    variable step_v    : std_logic := '0';
-    variable first_v   : boolean := false;          -- this step's first access is latched
-    variable op_v      : opcode_t;
-    variable word_v    : std_logic_vector(31 downto 0);   -- the word of mapped_i with IR's address
-    variable device_v  : unsigned(31 downto 0);     -- that word from IR's address down
-    variable none_v    : boolean;                   -- an access with no device at this edge
+    variable edge_v   : unsigned(31 downto 0) := (others => '0');   -- this edge's number
+    variable count_v  : unsigned(31 downto 0) := (others => '0');
+    variable step_v   : std_logic := '0';
+    variable first_v  : boolean := false;          -- this step's first access is latched
+    variable word_v   : std_logic_vector(31 downto 0);   -- the word of mapped_i with IR's address
+    variable device_v : unsigned(31 downto 0);     -- that word from IR's address down
   begin
     if rising_edge(clk_i) then
       if step_i /= step_v then                      -- a new plant step from this edge on
         step_v  := step_i;
         first_v := false;
       end if;
-      -- the clock that ends at this edge (IR and clocks_v as they were in it): an IO strobe?
-      strobe_v := '0';
-      write_v  := '0';
-      if clocks_v = 2 or clocks_v = 3 then          -- IR holds the instruction (loaded at DECODE's end)
-        op_v := to_integer(unsigned(ir_i(15 downto 10)));
-        if clocks_v = 2 and op_v = OP_IN_c then
-          strobe_v := '1';
-        elsif clocks_v = 3 and op_v = OP_OUT_c then
-          strobe_v := '1';
-          write_v  := '1';
-        end if;
-      end if;
-      if strobe_v /= shown_v then
-        shown_v := strobe_v;
-        io_cycle_o <= strobe_v;
-        io_write_o <= write_v;
-      end if;
-      -- its access, unless this edge resets SCOMP (the devices are reset with it)
-      none_v := false;
-      if rstn_i = '1' and strobe_v = '1' then
-        case ir_i(7 downto 5) is
-          when "000"  => word_v := mapped_i(31 downto 0);
-          when "001"  => word_v := mapped_i(63 downto 32);
-          when "010"  => word_v := mapped_i(95 downto 64);
-          when "011"  => word_v := mapped_i(127 downto 96);
-          when "100"  => word_v := mapped_i(159 downto 128);
-          when "101"  => word_v := mapped_i(191 downto 160);
-          when "110"  => word_v := mapped_i(223 downto 192);
-          when others => word_v := mapped_i(255 downto 224);
-        end case;
-        device_v := shift_right(unsigned(word_v), to_integer(unsigned(ir_i(4 downto 0))));
-        none_v   := device_v(0) /= '1';
-      end if;
-      if none_v then
+      case ir_i(7 downto 5) is
+        when "000"  => word_v := mapped_i(31 downto 0);
+        when "001"  => word_v := mapped_i(63 downto 32);
+        when "010"  => word_v := mapped_i(95 downto 64);
+        when "011"  => word_v := mapped_i(127 downto 96);
+        when "100"  => word_v := mapped_i(159 downto 128);
+        when "101"  => word_v := mapped_i(191 downto 160);
+        when "110"  => word_v := mapped_i(223 downto 192);
+        when others => word_v := mapped_i(255 downto 224);
+      end case;
+      device_v := shift_right(unsigned(word_v), to_integer(unsigned(ir_i(4 downto 0))));
+      -- the strobe clock ending here, unless this edge resets SCOMP (the devices with it)
+      if io_cycle_i = '1' and rstn_i = '1' and device_v(0) /= '1' then
         count_v := count_v + 1;
         count_o <= std_logic_vector(count_v);
         if not first_v then
           first_v := true;
           first_edge_o <= std_logic_vector(edge_v);
-          first_pc_o   <= inst_pc_v;
+          first_pc_o   <= std_logic_vector(unsigned(pc_i) - 1);   -- FETCH counted PC past it
           first_addr_o <= ir_i(7 downto 0);
-          first_out_o  <= write_v;
+          first_out_o  <= io_write_i;
         end if;
-      end if;
-      -- the instruction's clocks after this edge
-      if rstn_i /= '1' then
-        clocks_v := 0;
-      elsif fetch_i = '1' then
-        clocks_v  := 1;
-        inst_pc_v := pc_i;
-      elsif clocks_v /= 0 and clocks_v /= 4 then
-        clocks_v := clocks_v + 1;
       end if;
       edge_v := edge_v + 1;                         -- the next edge's number
     end if;

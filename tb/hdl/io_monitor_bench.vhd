@@ -1,10 +1,10 @@
 -- io_monitor_bench: SCOMP (rtl/scomp.vhd) with both forms of tb/hdl/io_access_monitor.vhd on
 -- its bus, on board_sim's clock (rising edge k at half a period + k periods). Clock for clock
--- it checks that the clocked form's rebuilt strobe is SCOMP's own io_cycle_o/io_write_o one
--- clock late, that the count SCOMP's own strobe gives (at an address mapped_i says has no
--- device, on an edge that does not reset SCOMP) is the monitor's, and that the two forms'
--- outputs are equal. reset_i is taken at the next rising edge (as the board's synchroniser
--- gives SCOMP its reset). tb/benches/io_monitor_check.py drives it (tests/hdl/test_io_monitor.py).
+-- it checks that the count SCOMP's own strobe gives (at an address mapped_i says has no
+-- device, on an edge that does not reset SCOMP) is the clocked form's (the Verilator
+-- engine's), and that the event form's outputs (GHDL's board_sim, which knows the accesses
+-- from FETCH, IR and the reset only) are the clocked form's. reset_i is taken at the next
+-- rising edge (as the board's synchroniser gives SCOMP its reset). tb/benches/io_monitor_check.py drives it (tests/hdl/test_io_monitor.py).
 library ieee;
 use ieee.std_logic_1164.all;
 use ieee.numeric_std.all;
@@ -41,7 +41,6 @@ architecture sim of io_monitor_bench is
   signal io_cycle, io_write, fetch, halt : std_logic;
   signal pc        : std_logic_vector(9 downto 0);
   signal ac, ir, dbg_data : std_logic_vector(15 downto 0);
-  signal cyc_c, wr_c : std_logic;        -- the clocked form's rebuilt strobe
   signal count_c, count_e, edge_c, edge_e : std_logic_vector(31 downto 0);
   signal pc_c, pc_e     : std_logic_vector(9 downto 0);
   signal addr_c, addr_e : std_logic_vector(7 downto 0);
@@ -74,14 +73,14 @@ begin
 
   clocked : entity work.io_access_monitor
     generic map (EVENTS => false)
-    port map (clk_i => clk, rstn_i => rstn, fetch_i => fetch, ir_i => ir, pc_i => pc, mapped_i => mapped_i,
-              step_i => step_i, io_cycle_o => cyc_c, io_write_o => wr_c, count_o => count_c,
+    port map (clk_i => clk, rstn_i => rstn, fetch_i => fetch, ir_i => ir, pc_i => pc, io_cycle_i => io_cycle,
+              io_write_i => io_write, mapped_i => mapped_i, step_i => step_i, count_o => count_c,
               first_edge_o => edge_c, first_pc_o => pc_c, first_addr_o => addr_c, first_out_o => out_c);
 
   events : entity work.io_access_monitor
     generic map (EVENTS => true, CLK_HZ => CLK_HZ)
     port map (clk_i => clk, rstn_i => rstn, fetch_i => fetch, ir_i => ir, pc_i => pc, mapped_i => mapped_i,
-              step_i => step_i, io_cycle_o => open, io_write_o => open, count_o => count_e,
+              step_i => step_i, count_o => count_e,
               first_edge_o => edge_e, first_pc_o => pc_e, first_addr_o => addr_e, first_out_o => out_e);
 
   count_o <= count_c;
@@ -92,7 +91,6 @@ begin
   first_out_o <= out_c;
 
   check : process (clk)
-    variable cyc_v, wr_v : std_logic := '0';      -- SCOMP's strobe in the clock that ended last
     variable strobes_v, expected_v, bad_v : natural := 0;
     procedure fail(what : string) is
     begin
@@ -103,8 +101,6 @@ begin
     end procedure fail;
   begin
     if rising_edge(clk) then                       -- the clock that ends here
-      cyc_v := io_cycle;
-      wr_v  := io_write;
       if io_cycle = '1' then
         strobes_v := strobes_v + 1;
         if rstn = '1' and mapped_i(to_integer(unsigned(io_addr))) /= '1' then
@@ -112,10 +108,6 @@ begin
         end if;
       end if;
     elsif falling_edge(clk) then                   -- every output settled after that edge
-      if cyc_c /= cyc_v or wr_c /= wr_v then
-        fail("the rebuilt strobe " & std_logic'image(cyc_c) & std_logic'image(wr_c) & " is not SCOMP's "
-             & std_logic'image(cyc_v) & std_logic'image(wr_v));
-      end if;
       if to_integer(unsigned(count_c)) /= expected_v then
         fail("count " & integer'image(to_integer(unsigned(count_c))) & ", SCOMP's strobes give "
              & integer'image(expected_v));

@@ -59,6 +59,7 @@ end entity vl_board_core;
 architecture rtl of vl_board_core is
   signal sonar_sel : std_logic_vector(2 downto 0);
   signal sonar_init, sonar_echo, echo_tick : std_logic;
+  signal io_cycle, io_write : std_logic;        -- SCOMP's IO strobe, for the IO-access monitor
 begin
   de2 : entity work.de2_top
     generic map (CLK_HZ => CLK_HZ, MEM_INIT_FILE => MEM_INIT_FILE, BOARD_PROFILE => BOARD_PROFILE,
@@ -78,7 +79,7 @@ begin
       lvelcmd_o => lvelcmd_o, rvelcmd_o => rvelcmd_o, lvel_o => lvel_o, rvel_o => rvel_o,
       sonaren_o => sonaren_o, sonar_phase_o => sonar_phase_o, sonar_active_o => sonar_active_o,
       sonar_pings_o => sonar_pings_o,
-      rstn_o => rstn_o, pc_o => pc_o, ac_o => ac_o, ir_o => ir_o, fetch_o => fetch_o, halt_o => halt_o,
+      rstn_o => rstn_o, pc_o => pc_o, ac_o => ac_o, ir_o => ir_o, fetch_o => fetch_o, halt_o => halt_o, io_cycle_o => io_cycle, io_write_o => io_write,
       dbg_clk_i => dbg_clk_i, dbg_addr_i => dbg_addr_i, dbg_data_o => dbg_data_o, lcd_frame_o => lcd_frame_o
     );
   -- the board's 10 kHz for the echo model: a second copy of the free-running divider with
@@ -105,6 +106,7 @@ begin
     generic map (EVENTS => IO_EVENTS, CLK_HZ => CLK_HZ)
     port map (
       clk_i => clk_i, rstn_i => rstn_o, fetch_i => fetch_o, ir_i => ir_o, pc_i => pc_o,
+      io_cycle_i => io_cycle, io_write_i => io_write,
       mapped_i => io_mapped_i, step_i => io_step_i, io_cycle_o => open, io_write_o => open,
       count_o => io_unmapped_o, first_edge_o => io_first_edge_o, first_pc_o => io_first_pc_o,
       first_addr_o => io_first_addr_o, first_out_o => io_first_out_o

@@ -1,8 +1,8 @@
-"""The IO-access monitor (tb/hdl/io_access_monitor.vhd): its strobe, rebuilt from de2_top's
-observation ports (fetch, IR, PC, the reset), is SCOMP's own io_cycle/io_write clock for
-clock, through resets at any clock of an instruction; its count is the one SCOMP's own
-strobe gives; its event form (GHDL's board_sim) gives the clocked form's outputs (the
-Verilator engine's); each step's first access lies in its step. The bench:
+"""The IO-access monitor (tb/hdl/io_access_monitor.vhd): clock for clock, through resets at
+any clock of an instruction, its clocked form's count (the Verilator engine's, from SCOMP's
+strobe) is the one SCOMP's own io_cycle/io_write strobe gives, and its event form (GHDL's
+board_sim), which knows the accesses from de2_top's FETCH, IR, PC and reset only, gives the
+clocked form's outputs; each step's first access lies in its step. The bench:
 tb/hdl/io_monitor_bench.vhd, driven by tb/benches/io_monitor_check.py. The engines' agreement
 with the ISS on a whole run: tests/system/test_student_slips.py."""
 from __future__ import annotations
@@ -49,7 +49,7 @@ SCRAMBLED_TABLE = "".join(f"{(0x9E3779B9 * (k + 1)) & 0xFFFFFFFF:08x}" for k in 
 
 @pytest.mark.simulator_required
 @pytest.mark.parametrize("table", ["seed", "scrambled"])
-def test_the_rebuilt_strobe_is_scomps_and_both_forms_agree(tmp_path, table: str) -> None:
+def test_the_count_is_scomps_strobes_and_both_forms_agree(tmp_path, table: str) -> None:
     from tb.simulators import ghdl
 
     prog = assemble(PROGRAM, "io_monitor.asm")
