@@ -30,15 +30,21 @@ architecture rtl of sonar is
   constant INIT_TICK_c    : integer := 101;  -- the transducer fires; the echo timer starts
   constant LISTEN_FIRST_c : integer := 109;  -- echo_i counts at the ends of ticks 109..499
   constant LISTEN_LAST_c  : integer := 499;  -- (raw = the tick after the sample - 101 = 9..399)
-  constant NONE_c         : integer := 65535;
 
-  type word_array_t is array (0 to 7) of integer range 0 to 65535;
+  -- The stored readings. A RAM word per sonar (one write port, at sel) holds its raw
+  -- register (0xFFFF at power-up and after a ping without an echo) and its DIST register
+  -- (0 at power-up, 0xFFFF after a ping without an echo); the raw and DIST INs read it at
+  -- io_addr(2:0). The echo flags are a register, and so are the alarm flags before the
+  -- SONAREN mask (near_r(i) = echo flag(i) and 17 x raw(i) <= the alarm distance), kept
+  -- up to date at each store and each OUT of the alarm distance.
+  subtype word_t is unsigned(31 downto 0);           -- raw 31..16, DIST 15..0
+  type reading_mem_t is array (0 to 7) of word_t;
 
-  signal raw_r        : word_array_t := (others => NONE_c);  -- stored raw echo times
-  signal dist_r       : word_array_t := (others => 0);       -- stored distances (0 at power-up)
+  signal reading_mem  : reading_mem_t := (others => x"FFFF" & x"0000");
   signal echo_flags_r : std_logic_vector(7 downto 0) := (others => '0');
+  signal near_r       : std_logic_vector(7 downto 0) := (others => '0');
   signal sonaren_r    : std_logic_vector(7 downto 0) := (others => '0');
-  signal alarm_r      : integer range 0 to 65535 := 0;
+  signal alarm_r      : unsigned(15 downto 0) := (others => '0');
   signal active_r     : boolean := false;
   signal phase_r      : integer range 0 to PING_END_c := 0;
   signal sel_r        : integer range 0 to 7 := 0;
@@ -71,16 +77,19 @@ architecture rtl of sonar is
   constant NEXT_c : next_table_t := next_table;
 begin
   control : process (clk_i)
-    -- this edge's write into the current transducer's registers (one write site each)
-    variable store_v : boolean;
-    variable raw_v   : integer range 0 to 65535;
-    variable dist_v  : integer range 0 to 65535;
-    variable flag_v  : std_logic;
+    variable store_v : boolean;                -- this edge ends or captures sel's ping
+    variable echo_v  : std_logic;              -- ... with an echo
+    variable raw_v   : unsigned(8 downto 0);   -- a capture's raw: the tick after the sample - 101
+    variable word_v  : word_t;
+    variable wr16_v  : boolean;                -- an OUT of the alarm distance
+    variable alarm_v : unsigned(15 downto 0);  -- the alarm distance after this edge
+    variable near_v  : std_logic_vector(7 downto 0);
   begin
     if rising_edge(clk_i) then
       if rstn_i = '0' then
         sonaren_r  <= (others => '0');
-        alarm_r    <= 0;
+        alarm_r    <= (others => '0');
+        near_r     <= (others => '0');             -- nothing is within an alarm distance of 0
         active_r   <= false;
         phase_r    <= 0;
         init_r     <= '0';
@@ -88,15 +97,12 @@ begin
         sel_r      <= 0;
       else
         store_v := false;
+        echo_v  := '0';
+        raw_v   := to_unsigned(phase_r, 9) - (INIT_TICK_c - 1);
         -- the 10 kHz controller (uses the SONAREN before this edge)
         if tick_i = '1' and sonaren_r /= x"00" then
           if not active_r or phase_r = PING_END_c then
-            if active_r and not captured_r then          -- the ping ends without an echo
-              store_v := true;
-              raw_v   := NONE_c;
-              dist_v  := NONE_c;
-              flag_v  := '0';
-            end if;
+            store_v    := active_r and not captured_r;  -- the ping ends without an echo
             sel_r      <= NEXT_c(to_integer(unsigned(std_logic_vector(to_unsigned(sel_r, 3)) & sonaren_r)));  -- a new ping: tick 0
             active_r   <= true;
             phase_r    <= 0;
@@ -110,82 +116,92 @@ begin
             end if;
             if phase_r >= LISTEN_FIRST_c and phase_r <= LISTEN_LAST_c and echo_i = '1' and not captured_r then
               store_v    := true;
-              raw_v      := phase_r + 1 - INIT_TICK_c;
-              dist_v     := 17 * raw_v - 50;
-              flag_v     := '1';
+              echo_v     := '1';
               captured_r <= true;
             end if;
           end if;
         end if;
+        -- OUTs (after the tick: a write of 0 aborts the ping at this very edge)
+        wr16_v  := cs_i = '1' and io_write_i = '1' and io_addr_i = "10000";
+        alarm_v := alarm_r;
+        if wr16_v then
+          alarm_v := unsigned(io_data_i);
+          alarm_r <= alarm_v;
+        end if;
+        if cs_i = '1' and io_write_i = '1' and io_addr_i = "10010" then
+          sonaren_r <= io_data_i(7 downto 0);
+          if io_data_i(7 downto 0) = x"00" then
+            active_r   <= false;
+            phase_r    <= 0;
+            init_r     <= '0';
+            captured_r <= false;
+          end if;
+        end if;
+        -- sel's readings (one write site each)
+        if echo_v = '1' then
+          word_v := resize(raw_v, 16) & resize(17 * raw_v - 50, 16);
+        else
+          word_v := x"FFFF" & x"FFFF";
+        end if;
         if store_v then
-          for k in 0 to 7 loop                -- one register per transducer, its own enable
+          reading_mem(sel_r) <= word_v;
+          for k in 0 to 7 loop
             if sel_r = k then
-              raw_r(k)        <= raw_v;
-              dist_r(k)       <= dist_v;
-              echo_flags_r(k) <= flag_v;
+              echo_flags_r(k) <= echo_v;
             end if;
           end loop;
         end if;
-        -- OUTs (after the tick: a write of 0 aborts the ping at this very edge)
-        if cs_i = '1' and io_write_i = '1' then
-          case to_integer(unsigned(io_addr_i)) is
-            when 16 =>
-              alarm_r <= to_integer(unsigned(io_data_i));
-            when 18 =>
-              sonaren_r <= io_data_i(7 downto 0);
-              if io_data_i(7 downto 0) = x"00" then
-                active_r   <= false;
-                phase_r    <= 0;
-                init_r     <= '0';
-                captured_r <= false;
+        -- the alarm flags: sel's from its new reading, at an OUT of the alarm distance each
+        -- other from its stored one (17 x raw = DIST + 50; the RAM read at io_addr(2:0)
+        -- xor k, which is k at that OUT: io_addr = 0x10)
+        if store_v or wr16_v then
+          for k in 0 to 7 loop
+            if store_v and sel_r = k then
+              if echo_v = '1' and 17 * raw_v <= alarm_v then
+                near_v(k) := '1';
+              else
+                near_v(k) := '0';
               end if;
-            when others =>
-              null;
-          end case;
+            elsif wr16_v then
+              if echo_flags_r(k) = '1'
+                 and resize(reading_mem(to_integer(unsigned(io_addr_i(2 downto 0)) xor to_unsigned(k, 3)))(15 downto 0), 17) + 50 <= alarm_v then
+                near_v(k) := '1';
+              else
+                near_v(k) := '0';
+              end if;
+            else
+              near_v(k) := near_r(k);
+            end if;
+          end loop;
+          near_r <= near_v;
         end if;
       end if;
     end if;
   end process control;
 
   read_mux : process (all)
-    variable addr_v  : integer range 0 to 31;
-    variable i_v     : integer range 0 to 7;
-    variable flags_v : std_logic_vector(7 downto 0);
-    variable any_v   : boolean;
+    variable i_v : integer range 0 to 7;
   begin
     rdata_o <= (others => '0');
-    flags_v := (others => '0');
-    any_v   := sonaren_r /= x"00";
+    i_v     := to_integer(unsigned(io_addr_i(2 downto 0)));
     if cs_i = '1' and io_write_i = '0' then
-      addr_v := to_integer(unsigned(io_addr_i));
-      i_v    := addr_v mod 8;
-      case addr_v is
-        when 0 to 7 =>                                  -- raw: 0xFFFF when idle or disabled
-          if any_v and sonaren_r(i_v) = '1' then
-            rdata_o <= std_logic_vector(to_unsigned(raw_r(i_v), 16));
-          else
-            rdata_o <= x"FFFF";
-          end if;
-        when 8 to 15 =>                                 -- DIST: stale while idle, 0xFFFF if disabled
-          if any_v and sonaren_r(i_v) = '0' then
-            rdata_o <= x"FFFF";
-          else
-            rdata_o <= std_logic_vector(to_unsigned(dist_r(i_v), 16));
-          end if;
-        when 16 =>                                      -- alarm flags
-          for k in 0 to 7 loop
-            if sonaren_r(k) = '1' and echo_flags_r(k) = '1' and 17 * raw_r(k) <= alarm_r then
-              flags_v(k) := '1';
-            else
-              flags_v(k) := '0';
-            end if;
-          end loop;
-          rdata_o(7 downto 0) <= flags_v;
-        when 17 =>                                      -- echo flags
-          rdata_o(7 downto 0) <= echo_flags_r and sonaren_r;
-        when others =>
-          null;
-      end case;
+      if io_addr_i(4 downto 3) = "00" then              -- raw: 0xFFFF when idle or disabled
+        if shift_right(unsigned(sonaren_r), i_v)(0) = '1' then
+          rdata_o <= std_logic_vector(reading_mem(i_v)(31 downto 16));
+        else
+          rdata_o <= x"FFFF";
+        end if;
+      elsif io_addr_i(4 downto 3) = "01" then           -- DIST: stale while idle, 0xFFFF if disabled
+        if sonaren_r /= x"00" and shift_right(unsigned(sonaren_r), i_v)(0) = '0' then
+          rdata_o <= x"FFFF";
+        else
+          rdata_o <= std_logic_vector(reading_mem(i_v)(15 downto 0));
+        end if;
+      elsif io_addr_i = "10000" then                    -- alarm flags
+        rdata_o <= x"00" & (near_r and sonaren_r);
+      elsif io_addr_i = "10001" then                    -- echo flags
+        rdata_o <= x"00" & (echo_flags_r and sonaren_r);
+      end if;
     end if;
   end process read_mux;
 

@@ -2,7 +2,7 @@
 in tb/hdl/robot_bench.vhd. Expectations are written out here (not taken from the Python model):
 ping order for several enable masks, tick-exact INIT / listening / capture, raw and 17 x raw - 50
 at 103 and 6733 mm, no echo, the echo-delay contract end to end, disabling mid-ping, stale DIST,
-disabled sonars, alarm flags, KEY0. Run by tests/hdl/test_benches.py (``-k sonar``), each test in
+disabled sonars, alarm flags (set at an OUT and at new readings), KEY0. Run by tests/hdl/test_benches.py (``-k sonar``), each test in
 its own simulation (each starts from power-up).
 """
 from __future__ import annotations
@@ -226,6 +226,34 @@ async def disable_mid_ping_and_stale(b: Bench):
     assert await b.inp(DIST0 + 1) == 17 * 30 - 50 and await b.inp(DIST0 + 2) == 17 * 40 - 50
     await enable(b, 0x02)                              # re-enabled: stored values show again
     assert await b.inp(RAW0 + 1) == 30 and await b.inp(ALARM) == 0   # alarm distance cleared
+
+
+@cocotb.test()
+@with_bench
+async def alarm_flags_at_new_readings(b: Bench):
+    """An alarm distance set before the readings: a capture sets its sonar's alarm flag from
+    the new raw at its tick (17 x raw <= distance, the bound included), a no-echo end clears it."""
+    b.set_echo(1, 40)                                     # 17 x 40 = 680: at the bound
+    b.set_echo(2, 41)                                     # 697: beyond it
+    await b.out(ALARM, 17 * 40)
+    await enable(b, 0x06)
+    assert await ping_order(b, 1) == [1]
+    await to_phase(b, 140)
+    assert await b.inp(ALARM) == 0                        # sonar 1's echo not in yet
+    await to_phase(b, 141)
+    assert await b.inp(ALARM) == 0x02                     # captured at the tick before: raw 40
+    await to_phase(b, 0)
+    assert int(b.dut.sel_o.value) == 2
+    await to_phase(b, 142)
+    assert await b.inp(ALARM) == 0x02 and await b.inp(ECHO) == 0x06
+    b.set_echo(1, NONE)
+    await to_phase(b, 0)                                  # sonar 1 again, no echo
+    await to_phase(b, 501)
+    assert await b.inp(ALARM) == 0x02                     # its no-echo is written at the next tick
+    await b.ticks(1)
+    assert await b.inp(ALARM) == 0 and await b.inp(ECHO) == 0x04
+    await b.out(ALARM, 17 * 41)
+    assert await b.inp(ALARM) == 0x04
 
 
 @cocotb.test(skip=os.environ.get("RB_SPEED") is None)
