@@ -35,14 +35,19 @@ architecture rtl of sonar is
   -- register (0xFFFF at power-up and after a ping without an echo) and its DIST register
   -- (0 at power-up, 0xFFFF after a ping without an echo); the raw and DIST INs read it at
   -- io_addr(2:0). The echo flags are a register, and so are the alarm flags before the
-  -- SONAREN mask (near_r(i) = echo flag(i) and 17 x raw(i) <= the alarm distance), kept
-  -- up to date at each store and each OUT of the alarm distance.
+  -- SONAREN mask (near_r(i) = echo flag(i) and 17 x raw(i) <= the alarm distance): set
+  -- for sel at each store, and for all from keys_lo_r/keys_hi_r (17 x raw of each sonar's
+  -- last store, four 16-bit fields to a 64-bit register) at each OUT of the alarm
+  -- distance. (A netlist then evaluates the eight compares only under that OUT's enable,
+  -- not at every clock as a combinational read of eight stored raws.)
   subtype word_t is unsigned(31 downto 0);           -- raw 31..16, DIST 15..0
   type reading_mem_t is array (0 to 7) of word_t;
 
   signal reading_mem  : reading_mem_t := (others => x"FFFF" & x"0000");
   signal echo_flags_r : std_logic_vector(7 downto 0) := (others => '0');
   signal near_r       : std_logic_vector(7 downto 0) := (others => '0');
+  signal keys_lo_r    : unsigned(63 downto 0) := (others => '0');  -- sonars 0..3
+  signal keys_hi_r    : unsigned(63 downto 0) := (others => '0');  -- sonars 4..7
   signal sonaren_r    : std_logic_vector(7 downto 0) := (others => '0');
   signal alarm_r      : unsigned(15 downto 0) := (others => '0');
   signal active_r     : boolean := false;
@@ -51,6 +56,15 @@ architecture rtl of sonar is
   signal captured_r   : boolean := false;                     -- this ping's echo is in
   signal init_r       : std_logic := '0';
   signal pings_r      : integer range 0 to 65535 := 0;
+
+  function key_of(k : natural; lo, hi : unsigned(63 downto 0)) return unsigned is
+  begin
+    if k < 4 then
+      return lo(16 * k + 15 downto 16 * k);
+    else
+      return hi(16 * (k - 4) + 15 downto 16 * (k - 4));
+    end if;
+  end function key_of;
 
   -- the next enabled transducer after cur (ascending, wrapping; cur itself when it is the
   -- only one), as a table indexed by cur & mask: a ROM in synthesis, no search at run time
@@ -84,6 +98,7 @@ begin
     variable wr16_v  : boolean;                -- an OUT of the alarm distance
     variable alarm_v : unsigned(15 downto 0);  -- the alarm distance after this edge
     variable near_v  : std_logic_vector(7 downto 0);
+    variable mask_v  : std_logic_vector(7 downto 0);   -- sel, one-hot
   begin
     if rising_edge(clk_i) then
       if rstn_i = '0' then
@@ -137,7 +152,7 @@ begin
             captured_r <= false;
           end if;
         end if;
-        -- sel's readings (one write site each)
+        -- sel's readings (one write site each; 17 x raw also without an echo, unused then)
         if echo_v = '1' then
           word_v := resize(raw_v, 16) & resize(17 * raw_v - 50, 16);
         else
@@ -150,31 +165,37 @@ begin
               echo_flags_r(k) <= echo_v;
             end if;
           end loop;
-        end if;
-        -- the alarm flags: sel's from its new reading, at an OUT of the alarm distance each
-        -- other from its stored one (17 x raw = DIST + 50; the RAM read at io_addr(2:0)
-        -- xor k, which is k at that OUT: io_addr = 0x10)
-        if store_v or wr16_v then
-          for k in 0 to 7 loop
-            if store_v and sel_r = k then
-              if echo_v = '1' and 17 * raw_v <= alarm_v then
-                near_v(k) := '1';
-              else
-                near_v(k) := '0';
-              end if;
-            elsif wr16_v then
-              if echo_flags_r(k) = '1'
-                 and resize(reading_mem(to_integer(unsigned(io_addr_i(2 downto 0)) xor to_unsigned(k, 3)))(15 downto 0), 17) + 50 <= alarm_v then
-                near_v(k) := '1';
-              else
-                near_v(k) := '0';
-              end if;
-            else
-              near_v(k) := near_r(k);
+          for k in 0 to 3 loop
+            if sel_r = k then
+              keys_lo_r(16 * k + 15 downto 16 * k) <= resize(17 * raw_v, 16);
+            end if;
+            if sel_r = k + 4 then
+              keys_hi_r(16 * k + 15 downto 16 * k) <= resize(17 * raw_v, 16);
             end if;
           end loop;
-          near_r <= near_v;
         end if;
+        -- the alarm flags: at an OUT of the alarm distance each from its stored 17 x raw,
+        -- then sel's from its new reading
+        if wr16_v then
+          for k in 0 to 7 loop
+            if echo_flags_r(k) = '1' and key_of(k, keys_lo_r, keys_hi_r) <= alarm_v then
+              near_v(k) := '1';
+            else
+              near_v(k) := '0';
+            end if;
+          end loop;
+        else
+          near_v := near_r;
+        end if;
+        if store_v then
+          mask_v := std_logic_vector(shift_left(to_unsigned(1, 8), sel_r));
+          if echo_v = '1' and 17 * raw_v <= alarm_v then
+            near_v := near_v or mask_v;
+          else
+            near_v := near_v and not mask_v;
+          end if;
+        end if;
+        near_r <= near_v;
       end if;
     end if;
   end process control;
