@@ -107,7 +107,7 @@ begin
     port map (
       clk_i => clk_i, rstn_i => rstn_o, fetch_i => fetch_o, ir_i => ir_o, pc_i => pc_o,
       io_cycle_i => io_cycle, io_write_i => io_write,
-      mapped_i => io_mapped_i, step_i => io_step_i, io_cycle_o => open, io_write_o => open,
+      mapped_i => io_mapped_i, step_i => io_step_i,
       count_o => io_unmapped_o, first_edge_o => io_first_edge_o, first_pc_o => io_first_pc_o,
       first_addr_o => io_first_addr_o, first_out_o => io_first_out_o
     );
