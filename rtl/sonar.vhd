@@ -93,7 +93,7 @@ begin
   control : process (clk_i)
     variable store_v : boolean;                -- this edge ends or captures sel's ping
     variable echo_v  : std_logic;              -- ... with an echo
-    variable raw_v   : unsigned(8 downto 0);   -- a capture's raw: the tick after the sample - 101
+    variable raw_v   : integer range 0 to 511; -- a capture's raw: the tick after the sample - 101
     variable word_v  : word_t;
     variable wr16_v  : boolean;                -- an OUT of the alarm distance
     variable alarm_v : unsigned(15 downto 0);  -- the alarm distance after this edge
@@ -111,9 +111,12 @@ begin
         captured_r <= false;
         sel_r      <= 0;
       else
+        -- (integers, and vectors only where they are used: GHDL runs this at every clock,
+        -- and executes only the statements it reaches)
         store_v := false;
         echo_v  := '0';
-        raw_v   := to_unsigned(phase_r, 9) - (INIT_TICK_c - 1);
+        raw_v   := 0;
+        wr16_v  := false;
         -- the 10 kHz controller (uses the SONAREN before this edge)
         if tick_i = '1' and sonaren_r /= x"00" then
           if not active_r or phase_r = PING_END_c then
@@ -132,70 +135,75 @@ begin
             if phase_r >= LISTEN_FIRST_c and phase_r <= LISTEN_LAST_c and echo_i = '1' and not captured_r then
               store_v    := true;
               echo_v     := '1';
+              raw_v      := phase_r - (INIT_TICK_c - 1);
               captured_r <= true;
             end if;
           end if;
         end if;
         -- OUTs (after the tick: a write of 0 aborts the ping at this very edge)
-        wr16_v  := cs_i = '1' and io_write_i = '1' and io_addr_i = "10000";
-        alarm_v := alarm_r;
-        if wr16_v then
-          alarm_v := unsigned(io_data_i);
-          alarm_r <= alarm_v;
-        end if;
-        if cs_i = '1' and io_write_i = '1' and io_addr_i = "10010" then
-          sonaren_r <= io_data_i(7 downto 0);
-          if io_data_i(7 downto 0) = x"00" then
-            active_r   <= false;
-            phase_r    <= 0;
-            init_r     <= '0';
-            captured_r <= false;
+        if cs_i = '1' and io_write_i = '1' then
+          wr16_v := io_addr_i = "10000";
+          if wr16_v then
+            alarm_r <= unsigned(io_data_i);
+          end if;
+          if io_addr_i = "10010" then
+            sonaren_r <= io_data_i(7 downto 0);
+            if io_data_i(7 downto 0) = x"00" then
+              active_r   <= false;
+              phase_r    <= 0;
+              init_r     <= '0';
+              captured_r <= false;
+            end if;
           end if;
         end if;
-        -- sel's readings (one write site each; 17 x raw also without an echo, unused then)
-        if echo_v = '1' then
-          word_v := resize(raw_v, 16) & resize(17 * raw_v - 50, 16);
-        else
-          word_v := x"FFFF" & x"FFFF";
-        end if;
-        if store_v then
-          reading_mem(sel_r) <= word_v;
-          for k in 0 to 7 loop
-            if sel_r = k then
-              echo_flags_r(k) <= echo_v;
-            end if;
-          end loop;
-          for k in 0 to 3 loop
-            if sel_r = k then
-              keys_lo_r(16 * k + 15 downto 16 * k) <= resize(17 * raw_v, 16);
-            end if;
-            if sel_r = k + 4 then
-              keys_hi_r(16 * k + 15 downto 16 * k) <= resize(17 * raw_v, 16);
-            end if;
-          end loop;
-        end if;
-        -- the alarm flags: at an OUT of the alarm distance each from its stored 17 x raw,
-        -- then sel's from its new reading
-        if wr16_v then
-          for k in 0 to 7 loop
-            if echo_flags_r(k) = '1' and key_of(k, keys_lo_r, keys_hi_r) <= alarm_v then
-              near_v(k) := '1';
-            else
-              near_v(k) := '0';
-            end if;
-          end loop;
-        else
-          near_v := near_r;
-        end if;
-        if store_v then
-          mask_v := std_logic_vector(shift_left(to_unsigned(1, 8), sel_r));
-          if echo_v = '1' and 17 * raw_v <= alarm_v then
-            near_v := near_v or mask_v;
+        if store_v or wr16_v then
+          if wr16_v then                            -- the alarm distance after this edge
+            alarm_v := unsigned(io_data_i);
           else
-            near_v := near_v and not mask_v;
+            alarm_v := alarm_r;
           end if;
+          -- the alarm flags: at an OUT of the alarm distance each from its stored 17 x raw,
+          -- then sel's from its new reading
+          near_v := near_r;
+          if wr16_v then
+            for k in 0 to 7 loop
+              if echo_flags_r(k) = '1' and key_of(k, keys_lo_r, keys_hi_r) <= alarm_v then
+                near_v(k) := '1';
+              else
+                near_v(k) := '0';
+              end if;
+            end loop;
+          end if;
+          if store_v then
+            -- sel's readings (one write site each; 17 x raw also without an echo, unused then)
+            if echo_v = '1' then
+              word_v := to_unsigned(raw_v, 16) & to_unsigned(17 * raw_v - 50, 16);
+            else
+              word_v := x"FFFF" & x"FFFF";
+            end if;
+            reading_mem(sel_r) <= word_v;
+            for k in 0 to 7 loop
+              if sel_r = k then
+                echo_flags_r(k) <= echo_v;
+              end if;
+            end loop;
+            for k in 0 to 3 loop
+              if sel_r = k then
+                keys_lo_r(16 * k + 15 downto 16 * k) <= to_unsigned(17 * raw_v, 16);
+              end if;
+              if sel_r = k + 4 then
+                keys_hi_r(16 * k + 15 downto 16 * k) <= to_unsigned(17 * raw_v, 16);
+              end if;
+            end loop;
+            mask_v := std_logic_vector(shift_left(to_unsigned(1, 8), sel_r));
+            if echo_v = '1' and 17 * raw_v <= to_integer(alarm_v) then
+              near_v := near_v or mask_v;
+            else
+              near_v := near_v and not mask_v;
+            end if;
+          end if;
+          near_r <= near_v;
         end if;
-        near_r <= near_v;
       end if;
     end if;
   end process control;
