@@ -65,12 +65,21 @@ test: setup
 test-fast: setup
 	@$(PY) -m pytest -n $(JOBS) -m "not simulator_required" tests
 
+# make sim's defaults follow the measurements (docs/verilator.md, "third round"): with neither
+# ENGINE nor WAVES given, the Verilator engine at the DE2's own 12.5 MHz (CLK_HZ= another clock)
+# where Verilator can run, else GHDL at 100 kHz, said in one line
 sim: setup
-	@$(SCOMP) sim --course $(COURSE) \
+	@engine='$(ENGINE)'; clk='$(CLK_HZ)'; \
+	if [ -z "$$engine" ] && [ -z '$(WAVES)' ]; then \
+	  why=$$($(PY) -c 'from tb.simulators.verilator import unavailable; print(unavailable() or "")'); \
+	  if [ -z "$$why" ]; then engine=verilator; clk=$${clk:-12500000}; \
+	  else echo "make sim: GHDL at $${clk:-100000} Hz, not Verilator at 12.5 MHz: $$why"; fi; \
+	fi; \
+	$(SCOMP) sim --course $(COURSE) \
 	  $(if $(FIRMWARE),--firmware $(FIRMWARE)) $(if $(SWITCHES),--switches $(SWITCHES)) \
-	  $(if $(SEED),--seed $(SEED)) $(if $(CLK_HZ),--clk-hz $(CLK_HZ)) \
+	  $(if $(SEED),--seed $(SEED)) $${clk:+--clk-hz $$clk} \
 	  $(if $(filter 1 yes true,$(WAVES)),--waves)$(if $(filter fst vcd,$(WAVES)),--waves $(WAVES)) $(if $(OUT),--out $(OUT)) \
-	  $(if $(ENGINE),--engine $(ENGINE)) $(if $(KEYS),--keys '$(KEYS)') \
+	  $${engine:+--engine $$engine} $(if $(KEYS),--keys '$(KEYS)') \
 	  $(if $(RUN),--run '$(RUN)') $(if $(SONAR),--sonar $(SONAR)) \
 	  $(if $(BOARD),--board $(BOARD)) $(if $(filter 1 yes true,$(STRICT)),--strict)
 

@@ -133,3 +133,28 @@ def test_no_progress_when_quiet():
 
 def test_hms():
     assert (P.hms(0), P.hms(61.4), P.hms(3725), P.hms(None)) == ("0:00", "1:01", "1:02:05", "?")
+
+
+def _make_sim_line(*args: str, env: dict[str, str] | None = None) -> list[str]:
+    """What `make sim ARGS` runs (the scomp command replaced by echo: nothing simulated)."""
+    import os
+    import shutil
+    if not shutil.which("make") or not (ROOT / ".venv" / "bin" / "python").exists():
+        pytest.skip("no make or no .venv (make setup)")
+    proc = subprocess.run(["make", "-s", "sim", "SCOMP=echo scomp", "COURSE=demo", *args], cwd=ROOT,
+                          capture_output=True, text=True, env={**os.environ, **(env or {})}, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout.strip().splitlines()
+
+
+def test_make_sim_defaults_to_verilator_at_the_des_clock_else_says_why():
+    from tb.simulators import verilator
+    if verilator.unavailable() is None:
+        assert _make_sim_line()[-1] == "scomp sim --course demo --clk-hz 12500000 --engine verilator"
+        assert _make_sim_line("CLK_HZ=1000000")[-1] == "scomp sim --course demo --clk-hz 1000000 --engine verilator"
+    lines = _make_sim_line(env={"SCOMP_NO_VERILATOR": "1"})
+    assert lines == ["make sim: GHDL at 100000 Hz, not Verilator at 12.5 MHz: disabled by SCOMP_NO_VERILATOR",
+                     "scomp sim --course demo"]
+    # an engine or waves asked for: as given, no notice
+    assert _make_sim_line("ENGINE=rtl") == ["scomp sim --course demo --engine rtl"]
+    assert _make_sim_line("WAVES=1") == ["scomp sim --course demo --waves"]
