@@ -61,20 +61,12 @@ architecture sim of io_access_monitor is
   constant PERIOD_c : time := 1 sec / CLK_HZ;        -- board_sim's clock: rising edge k at
   constant FIRST_c  : time := PERIOD_c - PERIOD_c / 2;  -- FIRST_c + k x PERIOD_c
 begin
-  -- The clocked form: one process, its state in variables, and a signal assigned only
-  -- when it changes (no event per clock). Written for the netlist Verilator runs, where
-  -- every operation below is evaluated at every board clock, taken or not: the counters are
-  -- 32-bit unsigned (one add each, wrapping at 2^32 by themselves) and the table lookup
-  -- a word of mapped_i, then a bit of it by a 32-bit shift (an index into all 256 bits
-  -- became a 256-way multiplexer tree or a 256-bit shift there). Measured (callgrind,
-  -- docs/verilator.md): the board with this monitor costs about a tenth more per clock
-  -- than without it; a form deciding only at each FETCH, on clocks derived from fetch_i,
-  -- cost more (Verilator's extra scheduling rounds).
   -- The clocked form: the strobe clock ending at this edge, looked up. Verilator evaluates
   -- all of it at every board clock, taken or not (docs/verilator.md): the counters are
   -- 32-bit unsigned (one add each, wrapping at 2^32 by themselves) and the table lookup a
   -- word of mapped_i, then a bit of it by a 32-bit shift (an index into all 256 bits
-  -- became a 256-way multiplexer tree or a 256-bit shift there).
+  -- became a 256-way multiplexer tree or a 256-bit shift there). A form deciding only at
+  -- each FETCH, on clocks derived from fetch_i, cost more (Verilator's extra scheduling rounds).
   clocked_form : if not EVENTS generate
   watch : process (clk_i)
     variable edge_v   : unsigned(31 downto 0) := (others => '0');   -- this edge's number
