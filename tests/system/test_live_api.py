@@ -136,8 +136,20 @@ async def start_robot(client) -> None:
     await until(client, lambda s: s["x_cm"] > 17.0, what="the robot to move")
 
 
-def test_behind_is_reported(tmp_path: Path):
-    """At x100 the ISS cannot keep up with a moving robot: the state says how far behind it is."""
+def test_behind_is_reported(tmp_path: Path, monkeypatch):
+    """An engine that cannot keep up with x100 is not waited for: the state says how far behind
+    it is.  Whether the ISS itself keeps up depends on the machine (one CI machine ran it at
+    x56 and the course ended before it was 0.5 s behind), so at x100 each plant step here
+    also sleeps 50 us, which holds it below x20 on any machine."""
+    from tb.live.session import LiveSession
+    take = LiveSession._take
+
+    def slow_take(self, t, keys, sw):
+        if self.control.speed > 50:
+            time.sleep(50e-6)
+        take(self, t, keys, sw)
+    monkeypatch.setattr(LiveSession, "_take", slow_take)
+
     async def body(client, live):
         await start_robot(client)
         assert (await post(client, "/api/control", {"action": "speed", "speed": 100}))[0] == 200
