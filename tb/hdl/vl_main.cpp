@@ -63,6 +63,20 @@ struct Clock {
         r = step_r;
     }
     uint64_t next() const { return q; }
+    // the edges from edge k on that come before `limit` (edge j is before it when
+    // (j + 1) * 1e12 < limit * den)
+    uint64_t edges_before(uint64_t limit) const {
+        if (limit == 0) return 0;
+        const uint64_t m = static_cast<uint64_t>((static_cast<unsigned __int128>(limit) * den - 1) / 1000000000000ULL);
+        return m > k ? m - k : 0;
+    }
+    // edge k + n next (one division, where n calls of advance() would add n times)
+    void skip(uint64_t n) {
+        k += n;
+        const unsigned __int128 at = static_cast<unsigned __int128>(k + 1) * 1000000000000ULL;
+        q = static_cast<uint64_t>(at / den);
+        r = static_cast<uint64_t>(at % den);
+    }
     void advance() {
         ++k;
         q += step_q;
@@ -82,21 +96,19 @@ struct Clock {
 #ifdef BOARD_BURST
 static const unsigned BURST_MAX = 1024;   // below Verilator's --converge-limit (tb/simulators/verilator.py)
 static inline uint64_t run_edges(Vtop* top, Clock& clk, uint64_t limit) {
-    uint64_t t = clk.next();
-    while (t < limit) {
-        unsigned n = 0;
-        while (t < limit && n < BURST_MAX) {
-            ++n;
-            main_time = t;
-            clk.advance();
-            clk.advance();
-            t = clk.next();
-        }
+    // the board clocks whose rising edge (an even edge) comes before limit, in bursts
+    uint64_t left = (clk.edges_before(limit) + 1) / 2;
+    while (left) {
+        const unsigned n = left < BURST_MAX ? static_cast<unsigned>(left) : BURST_MAX;
+        left -= n;
+        clk.skip(2 * (n - 1));
+        main_time = clk.next();                    // the burst's last rising edge
+        clk.skip(2);
         top->burst_i = n;
         top->clk = !top->clk;
         eval_edge(top);
     }
-    return t;
+    return clk.next();
 }
 #else
 static inline uint64_t run_edges(Vtop* top, Clock& clk, uint64_t limit) {
