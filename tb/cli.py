@@ -89,6 +89,11 @@ def _sim(sub) -> None:
                    "waves.gtkw for GTKWave (fst when given bare; default: no waves)")
     A.add_out(s, "build/sim", "output folder: each run's files in <out>/<course>/<run>/, in "
               "<out>/<course>@<firmware>/<run>/ for another firmware than the default")
+    s.add_argument("--jobs", type=A.int_in(0, A.JOBS_MAX), default=0, metavar="N",
+                   help="(rtl, verilator) runs at once, each its own simulator process: 0 = one per core, "
+                   "at most the course's runs; 1 = one after the other (the iss always runs them one "
+                   "after the other; results, --json lines and the table in the course's order either way; "
+                   "default: 0)")
     s.add_argument("--json", action="store_true", help="print each run's result.json line (the table goes to stderr)")
     s.add_argument("--strict", action="store_true",
                    help="exit 1 unless every run finished (for scripts and graders; default: exit 0 "

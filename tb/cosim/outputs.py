@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import threading
 from pathlib import Path
 from typing import Sequence
 
@@ -83,7 +84,22 @@ def plot_path(path: Path, *, segs_cm: np.ndarray, followed: np.ndarray,
               sections: list[dict], cross_dirs: np.ndarray, end_pose: tuple[float, float, float],
               body_cm: np.ndarray, start_body_cm: np.ndarray, title: str, end_text: str) -> None:
     """The course (walls), the followed wall's sections, the path coloured by
-    the distance error (grey where it is not sampled), and where it ended."""
+    the distance error (grey where it is not sampled), and where it ended.
+    One picture at a time: pyplot's figures are global state, and runs at once
+    (``scomp sim --jobs``) end in threads of one process."""
+    with _PLOT_LOCK:
+        _plot_path(path, segs_cm=segs_cm, followed=followed, xs=xs, ys=ys, errs=errs, tolerance_cm=tolerance_cm,
+                   sections=sections, cross_dirs=cross_dirs, end_pose=end_pose, body_cm=body_cm,
+                   start_body_cm=start_body_cm, title=title, end_text=end_text)
+
+
+_PLOT_LOCK = threading.Lock()
+
+
+def _plot_path(path: Path, *, segs_cm: np.ndarray, followed: np.ndarray,
+               xs: np.ndarray, ys: np.ndarray, errs: np.ndarray, tolerance_cm: float,
+               sections: list[dict], cross_dirs: np.ndarray, end_pose: tuple[float, float, float],
+               body_cm: np.ndarray, start_body_cm: np.ndarray, title: str, end_text: str) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import threading
 from collections.abc import Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -129,14 +130,38 @@ def build(name: str, toplevel: str, sources: Sequence[Path], *, quiet: bool = Fa
     return folder
 
 
+#: the variables :func:`_bench_env_first` holds out of ``os.environ``: name -> [runs holding it,
+#: the caller's value (None: it had none)], changed under _HELD_LOCK only
+_HELD: dict[str, list] = {}
+_HELD_LOCK = threading.Lock()
+
+
 @contextmanager
 def _bench_env_first(env: Mapping[str, str]):
-    """Take the bench's variable names out of ``os.environ`` for the duration of a run."""
-    saved = {k: os.environ.pop(k) for k in env if k in os.environ}
+    """Take the bench's variable names out of ``os.environ`` for the duration of a run.
+
+    Runs at once in threads (``scomp sim --jobs``) share one ``os.environ``: the first
+    run to hold a name takes it out, the last to let it go puts the caller's value back,
+    so no run sees it restored under it (cocotb's runner copies ``os.environ`` as it
+    starts) and ``os.environ`` changes only when no run of the same names is starting."""
+    names = list(dict.fromkeys(env))
+    with _HELD_LOCK:
+        for k in names:
+            held = _HELD.setdefault(k, [0, None])
+            if held[0] == 0:
+                held[1] = os.environ.pop(k, None)
+            held[0] += 1
     try:
         yield
     finally:
-        os.environ.update(saved)
+        with _HELD_LOCK:
+            for k in names:
+                held = _HELD[k]
+                held[0] -= 1
+                if held[0] == 0:
+                    if held[1] is not None:
+                        os.environ[k] = held[1]
+                    del _HELD[k]
 
 
 def runner_test(runner, bench_env: Mapping[str, str], **test_kwargs) -> Path:

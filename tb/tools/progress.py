@@ -122,6 +122,9 @@ class Progress:
     ``"runs"``); ``decimals``: digits of ``n`` shown; ``poll``: a function
     returning ``n``, read every :data:`BAR_EVERY_S` (a bar) or before each
     plain line; ``enabled``: None = unless ``-q``; ``stream``: default stderr.
+    ``position``: the bar's line below the cursor (tqdm's), so that tasks running
+    at once (``scomp sim --jobs``) each have their own; ``leave``: the bar stays on
+    the screen when it closes (tasks at once: False, each says its end in a log line).
     """
 
     active = 0                     # bars open now (log lines are written above them)
@@ -129,7 +132,8 @@ class Progress:
 
     def __init__(self, desc: str, total: float, unit: str, *, decimals: int = 0,
                  poll: Callable[[], float] | None = None, enabled: bool | None = None,
-                 stream: TextIO | None = None, plain_every_s: float = PLAIN_EVERY_S) -> None:
+                 stream: TextIO | None = None, plain_every_s: float = PLAIN_EVERY_S,
+                 position: int | None = None, leave: bool = True) -> None:
         self.desc, self.total, self.unit, self.decimals = desc, float(total), unit, decimals
         self.poll = poll
         self.stream = stream if stream is not None else sys.stderr
@@ -150,6 +154,7 @@ class Progress:
             sized = cols > 0 and rows > 0
             self._bar = tqdm(total=self.total, desc=desc, file=self.stream, dynamic_ncols=sized,
                              ncols=None if sized else 100, nrows=None if sized else 24,
+                             position=position, leave=leave,
                              bar_format="{l_bar}{bar}| {n:.%df}/{total:.0f} %s [{elapsed}<{remaining}]"
                              % (d, unit))
             with Progress._lock:

@@ -195,11 +195,14 @@ def format_seed_comparison(results: Sequence[dict]) -> str:
                  title="Beside the 2011 report's Table 1 (Exp. and Act. are the seed's; Ours is this run):")
 
 
-def _run_one(engine: str, session, words: list[int], mif_path: Path, board: str) -> dict:
-    """One run on ``engine``, its robot time on a progress bar (tb/tools/progress.py)."""
+def _run_one(engine: str, session, words: list[int], mif_path: Path, board: str,
+             position: int | None = None, leave: bool = True) -> dict:
+    """One run on ``engine``, its robot time on a progress bar (tb/tools/progress.py);
+    ``position``/``leave``: the bar's line and whether it stays (runs at once: its own
+    line, cleared at the end)."""
     from tb.tools.progress import Progress
     with Progress(f"sim {session.run.name}", session.time_limit_s, "s robot time", decimals=1,
-                  poll=lambda: session.t_s):
+                  poll=lambda: session.t_s, position=position, leave=leave):
         from tb.tools import engines
         return engines.get(engine).run_session(session, words, mif_path, board)
 
@@ -219,11 +222,190 @@ def _aborted(session, out_dir: Path, course, run, fw: Path, args, engine: str) -
         pass
 
 
+#: the engines whose simulator is a process of its own (the plant's Python costs this
+#: process about a tenth of a core per run): ``scomp sim`` runs a course's runs at once
+#: on them (``--jobs``). The ISS is Python in this process (one core whatever the threads).
+CONCURRENT_ENGINES = ("rtl", "verilator")
+#: seconds an interrupted or failed ``scomp sim`` waits for its other runs to stop (their
+#: simulators ended every second meanwhile) and write their aborted results
+STOP_WAIT_S = 30.0
+
+
+def sim_jobs(asked: int | None, engine: str, n_runs: int) -> int:
+    """How many runs at once: ``asked`` (0/None = one per core), at most ``n_runs``; 1 on
+    an engine not in :data:`CONCURRENT_ENGINES`."""
+    if engine not in CONCURRENT_ENGINES:
+        return 1
+    return max(1, min(int(asked or 0) or (os.cpu_count() or 1), n_runs))
+
+
+class _Runs:
+    """The runs of one ``scomp sim``: what each needs, its session, its files, its lines."""
+
+    def __init__(self, *, course, runs, fw: Path, args, robot, clk_hz: int, engine: str, keys, waves,
+                 course_dir: Path, words: list[int], mif_path: Path, board: str, log) -> None:
+        self.course, self.runs, self.fw, self.args, self.robot = course, runs, fw, args, robot
+        self.clk_hz, self.engine, self.keys, self.waves = clk_hz, engine, keys, waves
+        self.course_dir, self.words, self.mif_path, self.board, self.log = course_dir, words, mif_path, board, log
+        self.sessions: dict[int, object] = {}
+
+    def out_dir(self, i: int) -> Path:
+        return self.course_dir / self.runs[i].safe_name
+
+    def begin(self, i: int) -> None:
+        """The previous run's result goes first (docs/promises.md, "Coherent runs")."""
+        (self.out_dir(i) / "result.json").unlink(missing_ok=True)
+
+    def run(self, i: int, position: int | None = None, leave: bool = True) -> dict:
+        """Run ``i`` to its end: its result (its files written), its wall time logged."""
+        import time
+
+        from tb.cosim.session import CosimSession
+        t0 = time.monotonic()
+        a = self.args
+        session = CosimSession(self.course, self.runs[i], firmware=_label(self.fw), robot_file=self.robot.path,
+                               sonar_preset=a.sonar, seed=a.seed, clk_hz=self.clk_hz, out_dir=self.out_dir(i),
+                               waves=self.waves, switches=a.switches, key_schedule=self.keys, board=self.board)
+        self.sessions[i] = session
+        result = _run_one(self.engine, session, self.words, self.mif_path, self.board, position, leave)
+        _report_unmapped_io(self.log, result)
+        self.log.info(f"{self.runs[i].name}: {result.get('outcome')} ({time.monotonic() - t0:.1f} s wall time); "
+                      f"its files: {_shown(self.out_dir(i))}/ (result.json, trajectory.csv, path.png, board.log, "
+                      f"replay.html{', waves.gtkw' if self.waves else ''})")
+        return result
+
+    def abort(self, i: int) -> None:
+        _aborted(self.sessions.get(i), self.out_dir(i), self.course, self.runs[i], self.fw, self.args, self.engine)
+
+    def emit(self, result: dict) -> None:
+        """A finished run's ``--json`` line (the caller keeps the course's order)."""
+        if self.args.json:
+            from scomp.util.fileio import json_text
+            print(json_text(result), flush=True)
+
+
+def _one_by_one(r: _Runs) -> list[dict]:
+    """The runs one after the other, in this thread (``--jobs 1``, the ISS)."""
+    from scomp.util.signals import Terminated
+    results = []
+    for i in range(len(r.runs)):
+        r.begin(i)
+        try:
+            result = r.run(i)
+        except (KeyboardInterrupt, Terminated):
+            r.abort(i)
+            raise
+        results.append(result)
+        r.emit(result)
+    return results
+
+
+def _at_once(r: _Runs, jobs: int) -> list[dict]:
+    """The runs ``jobs`` at a time, each in a thread of its own (its simulator is a process,
+    its plant the thread's Python); results, ``--json`` lines and the table in the course's
+    order. The engine's build is made here first, once (tb/tools/engines.py ``prepare``).
+
+    This (the main) thread gets SIGINT/SIGTERM and a run's error: it then stops the other
+    runs (ends every simulator below this process until their threads have ended, at most
+    :data:`STOP_WAIT_S`), gives each run that began and has no result its aborted result.json,
+    and raises the interruption or the first error (its run: no result, as when run alone)."""
+    import collections
+    import queue
+    import threading
+    import time
+
+    from scomp.util.signals import Terminated, become_subreaper, end_descendants
+    from tb.tools import engines
+
+    n = len(r.runs)
+    todo = collections.deque(range(n))
+    begun: set[int] = set()
+    lock = threading.Lock()
+    stop = threading.Event()
+    done: queue.Queue = queue.Queue()
+    results: dict[int, dict] = {}
+    failed: int | None = None
+
+    def take() -> int | None:
+        with lock:
+            if stop.is_set() or not todo:
+                return None
+            i = todo.popleft()
+            begun.add(i)
+        r.begin(i)
+        return i
+
+    def worker(slot: int) -> None:
+        while (i := take()) is not None:
+            try:
+                done.put((i, r.run(i, position=slot, leave=False), None))
+            except BaseException as e:        # judged by the main thread
+                done.put((i, None, e))
+                return
+
+    def collect(block: bool) -> tuple[int, dict | None, BaseException | None] | None:
+        try:
+            return done.get(timeout=0.5) if block else done.get_nowait()
+        except queue.Empty:
+            return None
+
+    for i in range(min(jobs, n)):             # the first runs have begun: their old results go now
+        begun.add(i)
+        r.begin(i)
+    threads = [threading.Thread(target=worker, args=(slot,), name=f"scomp sim {slot}", daemon=True)
+               for slot in range(jobs)]
+    try:
+        become_subreaper()                    # each simulator's own children stay ours (end_descendants)
+        try:
+            engines.get(r.engine).prepare(r.board)
+        except BaseException:                 # SIGINT/SIGTERM during the build: no compiler left running
+            end_descendants(1.0)
+            raise
+        for t in threads:
+            t.start()
+        emitted = 0
+        while emitted < n:
+            got = collect(block=True)
+            if got is None:
+                if not any(t.is_alive() for t in threads) and done.empty():
+                    raise RuntimeError("scomp sim: the runs' threads ended without their results")
+                continue
+            i, result, err = got
+            if err is not None or result is None:
+                failed = i
+                raise err or RuntimeError(f"scomp sim: run {i} ended without a result")
+            results[i] = result
+            while emitted in results:
+                r.emit(results[emitted])
+                emitted += 1
+    except BaseException:
+        stop.set()
+        deadline = time.monotonic() + STOP_WAIT_S
+        while any(t.is_alive() for t in threads) and time.monotonic() < deadline:
+            try:                              # a second Ctrl-C meanwhile: the stop goes on
+                end_descendants(1.0)
+                for t in threads:
+                    t.join(0.2)
+            except (KeyboardInterrupt, Terminated):
+                pass
+        while (got := collect(block=False)) is not None:
+            if got[1] is not None:            # ended (its result written) before the stop reached it
+                results[got[0]] = got[1]
+        for i in sorted(begun - set(results) - {failed}):
+            for _ in range(3):
+                try:
+                    r.abort(i)
+                    break
+                except (KeyboardInterrupt, Terminated):
+                    pass
+        raise
+    return [results[i] for i in range(n)]
+
+
 def cli_sim(args) -> int:
     from robot_model.config import load_robot
     from robot_model.course import load_course
     from tb.cosim.board_io import parse_keys
-    from tb.cosim.session import CosimSession
 
     robot = load_robot(args.robot)
     robot.preset(args.sonar)                            # an unknown preset fails now
@@ -241,11 +423,14 @@ def cli_sim(args) -> int:
     # every run before anything is written), and never shows an old result
     from contextlib import ExitStack
 
-    from scomp.util.fileio import FolderLock, ensure_folder, json_text
-    from scomp.util.signals import Terminated
+    from scomp.util.fileio import FolderLock, ensure_folder
     from tb.tools.progress import get_logger
     log = get_logger("sim")
     waves = getattr(args, "waves", None) or None
+    asked = getattr(args, "jobs", 0) or 0
+    jobs = sim_jobs(asked, engine, len(runs))
+    if asked > 1 and engine not in CONCURRENT_ENGINES:
+        log.info(f"scomp sim --jobs {asked}: the {engine} engine runs in this process, one run at a time")
     ensure_folder(out_root, "--out folder")
     course_dir = course_folder(out_root, course, fw)
     with ExitStack() as locks:
@@ -253,27 +438,12 @@ def cli_sim(args) -> int:
             locks.enter_context(FolderLock(course_dir / run.safe_name))
         words, mif_path = load_firmware(fw, course_dir, board=getattr(args, "board", None))
         board = getattr(args, "board", None) or firmware_board(mif_path) or DEFAULT_BOARD
-        results = []
-        for run in runs:
-            out_dir = course_dir / run.safe_name
-            (out_dir / "result.json").unlink(missing_ok=True)     # the previous run's result goes first
-            session = None
-            try:
-                session = CosimSession(course, run, firmware=_label(fw), robot_file=robot.path,
-                                       sonar_preset=args.sonar, seed=args.seed, clk_hz=clk_hz,
-                                       out_dir=out_dir, waves=waves,
-                                       switches=args.switches, key_schedule=keys, board=board)
-                result = _run_one(engine, session, words, mif_path, board)
-            except (KeyboardInterrupt, Terminated):
-                _aborted(session, out_dir, course, run, fw, args, engine)
-                raise
-            results.append(result)
-            if args.json:
-                print(json_text(result), flush=True)
-            _report_unmapped_io(log, result)
-            log.info(f"{run.name}: {result.get('outcome')}; its files: {_shown(out_dir)}/ "
-                     f"(result.json, trajectory.csv, path.png, board.log, replay.html"
-                     f"{', waves.gtkw' if waves else ''})")
+        runner = _Runs(course=course, runs=runs, fw=fw, args=args, robot=robot, clk_hz=clk_hz, engine=engine,
+                  keys=keys, waves=waves, course_dir=course_dir, words=words, mif_path=mif_path, board=board,
+                  log=log)
+        if jobs > 1:
+            log.info(f"scomp sim: {len(runs)} runs, {jobs} at a time")
+        results = _at_once(runner, jobs) if jobs > 1 else _one_by_one(runner)
     text = format_table(results)
     seed = format_seed_comparison(results)
     if seed:
