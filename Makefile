@@ -27,7 +27,8 @@ STRICT   ?=
 DIFF_INSTRUCTIONS ?=
 # fuzz budget of tests/system/test_robustness.py: a multiplier of its cases (docs/promises.md)
 ROBUSTNESS_EXAMPLES ?=
-# pytest-xdist workers (auto = one per core)
+# make test: pytest-xdist workers; make sim: the course's runs at once (scomp sim --jobs, on the
+# rtl and verilator engines; JOBS=1 one after the other); auto = one per core
 JOBS ?= auto
 
 .PHONY: setup test test-fast lint sim waves live bench compare clean FORCE
@@ -81,7 +82,8 @@ sim: setup
 	  $(if $(filter 1 yes true,$(WAVES)),--waves)$(if $(filter fst vcd,$(WAVES)),--waves $(WAVES)) $(if $(OUT),--out $(OUT)) \
 	  $${engine:+--engine $$engine} $(if $(KEYS),--keys '$(KEYS)') \
 	  $(if $(RUN),--run '$(RUN)') $(if $(SONAR),--sonar $(SONAR)) \
-	  $(if $(BOARD),--board $(BOARD)) $(if $(filter 1 yes true,$(STRICT)),--strict)
+	  $(if $(BOARD),--board $(BOARD)) $(if $(filter 1 yes true,$(STRICT)),--strict) \
+	  $(if $(filter-out auto,$(JOBS)),--jobs $(JOBS))
 
 # open the last run's waves (make sim WAVES=1 first) in GTKWave with its save file; RUN_DIR= another run
 RUN_DIR ?=

@@ -48,6 +48,42 @@ def test_bench_variables_leave_os_environ_only_during_the_run(monkeypatch) -> No
     assert os.environ["BOARD_PROFILE"] == "0"
 
 
+
+def test_bench_variables_stay_out_while_runs_overlap_in_threads(monkeypatch) -> None:
+    """Two runs at once (scomp sim --jobs: a thread each), the first ending first: the
+    caller's value stays out of os.environ until the last run ends (no run sees it put
+    back under it), then it is back."""
+    import threading
+
+    monkeypatch.setenv("BOARD_PROFILE", "0")
+    inside = {k: threading.Event() for k in "ab"}
+    go = {k: threading.Event() for k in "ab"}
+    seen = []
+
+    class Runner:
+        def __init__(self, k: str) -> None:
+            self.k = k
+
+        def test(self, **kwargs):
+            seen.append(os.environ.get("BOARD_PROFILE"))
+            inside[self.k].set()
+            assert go[self.k].wait(10)
+            return Path("results.xml")
+
+    threads = {k: threading.Thread(target=ghdl.runner_test, args=(Runner(k), {"BOARD_PROFILE": "1"}),
+                                   kwargs={"extra_env": {"BOARD_PROFILE": "1"}}) for k in "ab"}
+    for k in "ab":
+        threads[k].start()
+        assert inside[k].wait(10)
+    go["a"].set()
+    threads["a"].join(10)
+    assert os.environ.get("BOARD_PROFILE") is None        # b still runs
+    go["b"].set()
+    threads["b"].join(10)
+    assert seen == [None, None]
+    assert os.environ["BOARD_PROFILE"] == "0" and not ghdl._HELD
+
+
 def test_wave_plusargs_by_suffix(tmp_path) -> None:
     assert ghdl.wave_plusargs(tmp_path / "a.fst") == [f"--fst={tmp_path / 'a.fst'}"]
     assert ghdl.wave_plusargs(tmp_path / "a.vcd", tmp_path / "w.opt") == [

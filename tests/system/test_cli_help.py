@@ -158,3 +158,10 @@ def test_make_sim_defaults_to_verilator_at_the_des_clock_else_says_why():
     # an engine or waves asked for: as given, no notice
     assert _make_sim_line("ENGINE=rtl") == ["scomp sim --course demo --engine rtl"]
     assert _make_sim_line("WAVES=1") == ["scomp sim --course demo --waves"]
+
+
+def test_make_sim_passes_jobs_only_when_given():
+    """JOBS= (make test's pytest workers, auto by default) is make sim's --jobs when a number."""
+    assert _make_sim_line("ENGINE=rtl") == ["scomp sim --course demo --engine rtl"]
+    assert _make_sim_line("ENGINE=rtl", "JOBS=1") == ["scomp sim --course demo --engine rtl --jobs 1"]
+    assert _make_sim_line("ENGINE=rtl", "JOBS=auto") == ["scomp sim --course demo --engine rtl"]

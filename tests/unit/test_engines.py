@@ -43,3 +43,16 @@ def test_no_command_branches_on_the_engine_name() -> None:
         text = (ROOT / rel).read_text()
         assert not re.search(r"engine\s*(==|!=|in \()", text), rel
         assert "inspect.signature" not in text, rel
+
+
+def test_sim_runs_at_once_only_where_the_simulator_is_a_process(monkeypatch) -> None:
+    """scomp sim --jobs: 0 = one per core, at most the runs; the ISS one at a time."""
+    from tb.tools.sim import CONCURRENT_ENGINES, sim_jobs
+    monkeypatch.setattr("os.cpu_count", lambda: 2)
+    assert CONCURRENT_ENGINES == ("rtl", "verilator") and set(CONCURRENT_ENGINES) <= set(engines.NAMES)
+    for e in CONCURRENT_ENGINES:
+        assert [sim_jobs(0, e, 2), sim_jobs(0, e, 5), sim_jobs(0, e, 1), sim_jobs(1, e, 2)] == [2, 2, 1, 1]
+        assert [sim_jobs(4, e, 3), sim_jobs(4, e, 9), sim_jobs(None, e, 2)] == [3, 4, 2]
+    assert [sim_jobs(0, "iss", 2), sim_jobs(4, "iss", 5)] == [1, 1]
+    monkeypatch.setattr("os.cpu_count", lambda: None)
+    assert sim_jobs(0, "rtl", 2) == 1
