@@ -88,6 +88,7 @@ def run_job(job: Job) -> list[dict]:
         "--course", job.course, "--firmware", job.firmware,
         "--seed", str(job.seed), "--engine", job.engine,
         "--out", job.out_dir, "--clk-hz", str(job.clk_hz), "--json", "--quiet",
+        "--jobs", "1",        # the batch's workers already fill the cores: a job's runs one after the other
     ]
     if job.switches is not None:
         cmd += ["--switches", str(job.switches)]

@@ -307,8 +307,9 @@ def _at_once(r: _Runs, jobs: int) -> list[dict]:
 
     This (the main) thread gets SIGINT/SIGTERM and a run's error: it then stops the other
     runs (ends every simulator below this process until their threads have ended, at most
-    :data:`STOP_WAIT_S`), gives each run that began and has no result its aborted result.json,
-    and raises the interruption or the first error (its run: no result, as when run alone)."""
+    :data:`STOP_WAIT_S`), gives each run it stopped (interrupted: each that began) and that
+    has no result its aborted result.json, and raises the interruption or the first error
+    (its run: no result, as when run alone)."""
     import collections
     import queue
     import threading
@@ -319,7 +320,8 @@ def _at_once(r: _Runs, jobs: int) -> list[dict]:
 
     n = len(r.runs)
     todo = collections.deque(range(n))
-    begun: set[int] = set()
+    begun: set[int] = set()        # their old result.json removed
+    taken: set[int] = set()        # started by a worker
     lock = threading.Lock()
     stop = threading.Event()
     done: queue.Queue = queue.Queue()
@@ -332,6 +334,7 @@ def _at_once(r: _Runs, jobs: int) -> list[dict]:
                 return None
             i = todo.popleft()
             begun.add(i)
+            taken.add(i)
         r.begin(i)
         return i
 
@@ -378,27 +381,35 @@ def _at_once(r: _Runs, jobs: int) -> list[dict]:
             while emitted in results:
                 r.emit(results[emitted])
                 emitted += 1
-    except BaseException:
+    except BaseException as first:
+        cause: BaseException = first
         stop.set()
         deadline = time.monotonic() + STOP_WAIT_S
         while any(t.is_alive() for t in threads) and time.monotonic() < deadline:
-            try:                              # a second Ctrl-C meanwhile: the stop goes on
+            try:                              # a Ctrl-C meanwhile: the stop goes on
                 end_descendants(1.0)
                 for t in threads:
                     t.join(0.2)
-            except (KeyboardInterrupt, Terminated):
-                pass
+            except (KeyboardInterrupt, Terminated) as e:
+                if not isinstance(cause, (KeyboardInterrupt, Terminated)):
+                    cause, failed = e, None   # a Ctrl-C (which ends the simulators too) after a run's error
         while (got := collect(block=False)) is not None:
             if got[1] is not None:            # ended (its result written) before the stop reached it
                 results[got[0]] = got[1]
-        for i in sorted(begun - set(results) - {failed}):
+        # interrupted: every run that began (the build counts: as for a run alone, docs/promises.md);
+        # an error (a run's, or the build's): the runs it stopped
+        stopped = begun if isinstance(cause, (KeyboardInterrupt, Terminated)) else taken
+        for i in sorted(stopped - set(results) - {failed}):
             for _ in range(3):
                 try:
                     r.abort(i)
                     break
-                except (KeyboardInterrupt, Terminated):
-                    pass
-        raise
+                except (KeyboardInterrupt, Terminated) as e:
+                    if not isinstance(cause, (KeyboardInterrupt, Terminated)):
+                        cause = e
+        if cause is first:
+            raise
+        raise cause from None
     return [results[i] for i in range(n)]
 
 
