@@ -25,7 +25,14 @@ pytestmark = pytest.mark.simulator_required
 #: result.json's wall-clock figures: this computer's time, never the same twice
 WALL_KEYS = ("wall_s", "rtf")
 #: the simulator's own files: its log (CPU and wall seconds) and cocotb's results (a time stamp)
-SIMULATOR_FILES = ("ghdl.log", ".results.xml")
+SIMULATOR_FILES = ("ghdl.log", ".results.xml", "verilator.log")
+
+
+def _engines():
+    from tb.simulators import verilator
+    why = verilator.unavailable()
+    return ["rtl", pytest.param("verilator", marks=pytest.mark.skipif(
+        why is not None, reason=f"Verilator engine unavailable: {why}"))]
 
 
 def _course(tmp_path: Path, name: str, limits: tuple[float, float], length_cm: float = 366) -> Path:
@@ -40,8 +47,8 @@ def _course(tmp_path: Path, name: str, limits: tuple[float, float], length_cm: f
     return f
 
 
-def _sim(course: Path, out: Path, *extra: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "tb.cli", "sim", "--course", str(course), "--engine", "rtl",
+def _sim(course: Path, out: Path, *extra: str, engine: str = "rtl", timeout: float = 600) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "tb.cli", "sim", "--course", str(course), "--engine", engine,
                            "--out", str(out), *extra], cwd=ROOT, capture_output=True, text=True, timeout=timeout)
 
 
@@ -55,10 +62,15 @@ def _table_rows(text: str) -> list[str]:
     return [line.split("  ")[0] for line in table.splitlines() if line.startswith(("Right Wall", "Left Wall"))]
 
 
-def test_runs_at_once_write_what_one_after_the_other_writes(tmp_path):
+@pytest.mark.parametrize("engine", _engines())
+def test_runs_at_once_write_what_one_after_the_other_writes(tmp_path, engine):
+    """Two runs, the first twice as long: --jobs 2 and --jobs 1 write the same files, byte
+    for byte (result.json but its wall-clock figures), the table and the --json lines in
+    the course's order; at once the short one ends first. (The Verilator engine: its
+    ``link`` build, made on the first use, a few minutes, shared with the other tests.)"""
     course = _course(tmp_path, "two", (4.0, 2.0))
-    par = _sim(course, tmp_path / "par", "--jobs", "2", "--json")
-    seq = _sim(course, tmp_path / "seq", "--jobs", "1")
+    par = _sim(course, tmp_path / "par", "--jobs", "2", "--json", engine=engine)
+    seq = _sim(course, tmp_path / "seq", "--jobs", "1", engine=engine)
     assert par.returncode == 0, par.stderr[-3000:]
     assert seq.returncode == 0, seq.stderr[-3000:]
     assert "scomp sim: 2 runs, 2 at a time" in par.stderr
