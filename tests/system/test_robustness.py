@@ -124,6 +124,7 @@ def sim_argv(draw, inputs: Path, out: str) -> list[str]:
                                     f"{out}/none.toml"]),
         "--keys": KEYS,
         "--run": st.sampled_from(["Right Wall", "Left Wall", ""]),
+        "--jobs": _int_arg(st.integers(-2, 300)),
         "--out": st.sampled_from([f"{out}/sim", f"{out}/sim", str(inputs / "halts.asm"),
                                   f"{out}/" + "n" * 300, "/sys/scomp-rb", f"{out}/a/b/c"]),
         "--json": None,
