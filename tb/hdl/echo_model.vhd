@@ -25,7 +25,11 @@ entity echo_model is
 end entity echo_model;
 
 architecture sim of echo_model is
-  signal since_init : integer range 0 to 65535 := 0;    -- ticks with INIT high, before this one
+  -- ticks with INIT high, before this one, saturating at 65532: there since_init + 2 reaches
+  -- 65534, the longest delay with an echo, so the no-echo delay 65535 needs no test of its own
+  -- (since_init + 2 >= 65535 never holds) and the compare reads the selected delay once
+  constant SINCE_MAX_c : integer := 65532;
+  signal since_init : integer range 0 to SINCE_MAX_c := 0;
   signal echo_r     : std_logic := '0';
 begin
   model : process (clk_i)
@@ -37,21 +41,31 @@ begin
           since_init <= 0;
           echo_r     <= '0';
         else
-          case to_integer(unsigned(sel_i)) is
-            when 0      => delay_v := to_integer(unsigned(echo0_ticks_i));
-            when 1      => delay_v := to_integer(unsigned(echo1_ticks_i));
-            when 2      => delay_v := to_integer(unsigned(echo2_ticks_i));
-            when 3      => delay_v := to_integer(unsigned(echo3_ticks_i));
-            when 4      => delay_v := to_integer(unsigned(echo4_ticks_i));
-            when 5      => delay_v := to_integer(unsigned(echo5_ticks_i));
-            when 6      => delay_v := to_integer(unsigned(echo6_ticks_i));
-            when others => delay_v := to_integer(unsigned(echo7_ticks_i));
-          end case;
+          -- sel's delay by a tree of 2-way choices on sel's bits: each choice used once, so the
+          -- converted netlist (Verilator's model) evaluates only the taken side, at a tick with
+          -- INIT high, not an 8-way selection at every clock
+          if sel_i(2) = '0' then
+            if sel_i(1) = '0' then
+              if sel_i(0) = '0' then delay_v := to_integer(unsigned(echo0_ticks_i));
+              else                   delay_v := to_integer(unsigned(echo1_ticks_i)); end if;
+            else
+              if sel_i(0) = '0' then delay_v := to_integer(unsigned(echo2_ticks_i));
+              else                   delay_v := to_integer(unsigned(echo3_ticks_i)); end if;
+            end if;
+          else
+            if sel_i(1) = '0' then
+              if sel_i(0) = '0' then delay_v := to_integer(unsigned(echo4_ticks_i));
+              else                   delay_v := to_integer(unsigned(echo5_ticks_i)); end if;
+            else
+              if sel_i(0) = '0' then delay_v := to_integer(unsigned(echo6_ticks_i));
+              else                   delay_v := to_integer(unsigned(echo7_ticks_i)); end if;
+            end if;
+          end if;
           -- at the end of tick 101 + since_init; the sonar sees the line one tick later
-          if delay_v /= 65535 and since_init + 2 >= delay_v then
+          if since_init + 2 >= delay_v then
             echo_r <= '1';
           end if;
-          if since_init < 65535 then
+          if since_init < SINCE_MAX_c then
             since_init <= since_init + 1;
           end if;
         end if;

@@ -62,40 +62,49 @@ architecture sim of io_access_monitor is
   constant FIRST_c  : time := PERIOD_c - PERIOD_c / 2;  -- FIRST_c + k x PERIOD_c
 begin
   -- The clocked form: the strobe clock ending at this edge, looked up. Verilator evaluates
-  -- all of it at every board clock, taken or not (docs/verilator.md): the counters are
-  -- 32-bit unsigned (one add each, wrapping at 2^32 by themselves) and the table lookup a
-  -- word of mapped_i, then a bit of it by a 32-bit shift (an index into all 256 bits
-  -- became a 256-way multiplexer tree or a 256-bit shift there). A form deciding only at
-  -- each FETCH, on clocks derived from fetch_i, cost more (Verilator's extra scheduling rounds).
+  -- a net at every board clock unless it is used once (docs/verilator.md): the counters are
+  -- 32-bit unsigned (one add each, wrapping at 2^32 by themselves), count_o is the counter
+  -- itself, and the table lookup a word of mapped_i chosen by a tree of 2-way choices on
+  -- IR's address bits 7..5 (each used once: only the taken side runs), then a bit of it by
+  -- a 32-bit shift (an index into all 256 bits became a 256-way multiplexer tree or a
+  -- 256-bit shift there). A form deciding only at each FETCH, on clocks derived from
+  -- fetch_i, cost more (Verilator's extra scheduling rounds).
   clocked_form : if not EVENTS generate
+  signal count_r : unsigned(31 downto 0) := (others => '0');
+  begin
   watch : process (clk_i)
     variable edge_v   : unsigned(31 downto 0) := (others => '0');   -- this edge's number
-    variable count_v  : unsigned(31 downto 0) := (others => '0');
-    variable step_v   : std_logic := '0';
+    variable step_v   : std_logic := '0';          -- step_i at the edge before
     variable first_v  : boolean := false;          -- this step's first access is latched
     variable word_v   : std_logic_vector(31 downto 0);   -- the word of mapped_i with IR's address
     variable device_v : unsigned(31 downto 0);     -- that word from IR's address down
   begin
     if rising_edge(clk_i) then
       if step_i /= step_v then                      -- a new plant step from this edge on
-        step_v  := step_i;
         first_v := false;
       end if;
-      case ir_i(7 downto 5) is
-        when "000"  => word_v := mapped_i(31 downto 0);
-        when "001"  => word_v := mapped_i(63 downto 32);
-        when "010"  => word_v := mapped_i(95 downto 64);
-        when "011"  => word_v := mapped_i(127 downto 96);
-        when "100"  => word_v := mapped_i(159 downto 128);
-        when "101"  => word_v := mapped_i(191 downto 160);
-        when "110"  => word_v := mapped_i(223 downto 192);
-        when others => word_v := mapped_i(255 downto 224);
-      end case;
+      step_v := step_i;
+      if ir_i(7) = '0' then
+        if ir_i(6) = '0' then
+          if ir_i(5) = '0' then word_v := mapped_i(31 downto 0);
+          else                  word_v := mapped_i(63 downto 32); end if;
+        else
+          if ir_i(5) = '0' then word_v := mapped_i(95 downto 64);
+          else                  word_v := mapped_i(127 downto 96); end if;
+        end if;
+      else
+        if ir_i(6) = '0' then
+          if ir_i(5) = '0' then word_v := mapped_i(159 downto 128);
+          else                  word_v := mapped_i(191 downto 160); end if;
+        else
+          if ir_i(5) = '0' then word_v := mapped_i(223 downto 192);
+          else                  word_v := mapped_i(255 downto 224); end if;
+        end if;
+      end if;
       device_v := shift_right(unsigned(word_v), to_integer(unsigned(ir_i(4 downto 0))));
       -- the strobe clock ending here, unless this edge resets SCOMP (the devices with it)
       if io_cycle_i = '1' and rstn_i = '1' and device_v(0) /= '1' then
-        count_v := count_v + 1;
-        count_o <= std_logic_vector(count_v);
+        count_r <= count_r + 1;
         if not first_v then
           first_v := true;
           first_edge_o <= std_logic_vector(edge_v);
@@ -107,6 +116,7 @@ begin
       edge_v := edge_v + 1;                         -- the next edge's number
     end if;
   end process watch;
+  count_o <= std_logic_vector(count_r);
   end generate clocked_form;
 
   -- The event form (GHDL): a FETCH begins (fetch_i rises) at the edge that ends the last
