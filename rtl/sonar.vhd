@@ -31,19 +31,20 @@ architecture rtl of sonar is
   constant LISTEN_FIRST_c : integer := 109;  -- echo_i counts at the ends of ticks 109..499
   constant LISTEN_LAST_c  : integer := 499;  -- (raw = the tick after the sample - 101 = 9..399)
 
-  -- The stored readings. A RAM word per sonar (one write port, at sel) holds its raw
-  -- register (0xFFFF at power-up and after a ping without an echo) and its DIST register
-  -- (0 at power-up, 0xFFFF after a ping without an echo); the raw and DIST INs read it at
-  -- io_addr(2:0). The echo flags are a register, and so are the alarm flags before the
-  -- SONAREN mask (near_r(i) = echo flag(i) and 17 x raw(i) <= the alarm distance): set
-  -- for sel at each store, and for all from keys_lo_r/keys_hi_r (17 x raw of each sonar's
-  -- last store, four 16-bit fields to a 64-bit register) at each OUT of the alarm
-  -- distance. (A netlist then evaluates the eight compares only under that OUT's enable,
-  -- not at every clock as a combinational read of eight stored raws.)
-  subtype word_t is unsigned(31 downto 0);           -- raw 31..16, DIST 15..0
-  type reading_mem_t is array (0 to 7) of word_t;
+  -- The stored readings. A RAM word per sonar (one write port each, at sel) holds its raw
+  -- register (0xFFFF at power-up and after a ping without an echo), another its DIST register
+  -- (0 at power-up, 0xFFFF after a ping without an echo); the raw and DIST INs read them at
+  -- io_addr(2:0). (Two RAMs, not one of both words: each write's data is then used once, and
+  -- a netlist builds it only at a store.) The echo flags are a register, and so are the alarm
+  -- flags before the SONAREN mask (near_r(i) = echo flag(i) and 17 x raw(i) <= the alarm
+  -- distance): set for sel at each store, and for all from keys_lo_r/keys_hi_r (17 x raw of
+  -- each sonar's last store, four 16-bit fields to a 64-bit register) at each OUT of the
+  -- alarm distance. (A netlist then evaluates the eight compares only under that OUT's
+  -- enable, not at every clock as a combinational read of eight stored raws.)
+  type reading_mem_t is array (0 to 7) of unsigned(15 downto 0);
 
-  signal reading_mem  : reading_mem_t := (others => x"FFFF" & x"0000");
+  signal raw_mem      : reading_mem_t := (others => x"FFFF");
+  signal dist_mem     : reading_mem_t := (others => x"0000");
   signal echo_flags_r : std_logic_vector(7 downto 0) := (others => '0');
   signal near_r       : std_logic_vector(7 downto 0) := (others => '0');
   signal keys_lo_r    : unsigned(63 downto 0) := (others => '0');  -- sonars 0..3
@@ -51,10 +52,9 @@ architecture rtl of sonar is
   signal sonaren_r    : std_logic_vector(7 downto 0) := (others => '0');
   signal alarm_r      : unsigned(15 downto 0) := (others => '0');
   signal active_r     : boolean := false;
-  signal phase_r      : integer range 0 to PING_END_c := 0;
+  signal phase_r      : integer range 0 to PING_END_c := 0;  -- (INIT: phase_r >= INIT_TICK_c)
   signal sel_r        : integer range 0 to 7 := 0;
   signal captured_r   : boolean := false;                     -- this ping's echo is in
-  signal init_r       : std_logic := '0';
   signal pings_r      : integer range 0 to 65535 := 0;
 
   function key_of(k : natural; lo, hi : unsigned(63 downto 0)) return unsigned is
@@ -90,15 +90,27 @@ architecture rtl of sonar is
 
   constant NEXT_c : next_table_t := next_table;
 begin
+  -- The registers change only at a 10 kHz tick or an OUT to the sonar: the rest of the
+  -- clocks test rstn_i and that (GHDL runs this at every clock and executes only the
+  -- statements it reaches; a netlist holds every register under that one condition). Under
+  -- it the tick's decisions come first, as variables false unless set in the tick's branch,
+  -- and the registers follow from them: a netlist then builds each decision only at a tick
+  -- (a mux on the tick's condition), not at every clock as a term shared by the registers.
   control : process (clk_i)
-    variable store_v : boolean;                -- this edge ends or captures sel's ping
-    variable echo_v  : std_logic;              -- ... with an echo
-    variable raw_v   : integer range 0 to 511; -- a capture's raw: the tick after the sample - 101
-    variable word_v  : word_t;
-    variable wr16_v  : boolean;                -- an OUT of the alarm distance
-    variable alarm_v : unsigned(15 downto 0);  -- the alarm distance after this edge
-    variable near_v  : std_logic_vector(7 downto 0);
-    variable mask_v  : std_logic_vector(7 downto 0);   -- sel, one-hot
+    variable tick_v    : boolean;                -- a tick with a sonar enabled (before this edge)
+    variable start_v   : boolean;                -- ... that starts a ping (tick 0)
+    variable capture_v : boolean;                -- ... that captures sel's echo
+    variable store_v   : boolean;                -- this edge ends or captures sel's ping
+    variable echo_v    : std_logic;              -- store_v with an echo
+    variable raw_v     : integer range 0 to 511; -- a capture's raw: the tick after the sample - 101
+    variable out_v     : boolean;                -- an OUT to the sonar
+    variable wr16_v    : boolean;                -- an OUT of the alarm distance
+    variable abort_v   : boolean;                -- an OUT of SONAREN = 0
+    variable rawr_v    : unsigned(15 downto 0);  -- sel's raw register after a store
+    variable distr_v   : unsigned(15 downto 0);  -- ... and its DIST register
+    variable alarm_v   : unsigned(15 downto 0);  -- the alarm distance after this edge
+    variable near_v    : std_logic_vector(7 downto 0);
+    variable mask_v    : std_logic_vector(7 downto 0);   -- sel, one-hot
   begin
     if rising_edge(clk_i) then
       if rstn_i = '0' then
@@ -107,55 +119,47 @@ begin
         near_r     <= (others => '0');             -- nothing is within an alarm distance of 0
         active_r   <= false;
         phase_r    <= 0;
-        init_r     <= '0';
         captured_r <= false;
         sel_r      <= 0;
-      else
-        -- (integers, and vectors only where they are used: GHDL runs this at every clock,
-        -- and executes only the statements it reaches)
-        store_v := false;
-        echo_v  := '0';
-        raw_v   := 0;
-        wr16_v  := false;
-        -- the 10 kHz controller (uses the SONAREN before this edge)
+      elsif tick_i = '1' or (cs_i = '1' and io_write_i = '1') then
+        -- the 10 kHz controller's decisions (uses the SONAREN before this edge)
+        tick_v    := false;
+        start_v   := false;
+        capture_v := false;
         if tick_i = '1' and sonaren_r /= x"00" then
-          if not active_r or phase_r = PING_END_c then
-            store_v    := active_r and not captured_r;  -- the ping ends without an echo
-            sel_r      <= NEXT_c(to_integer(unsigned(std_logic_vector(to_unsigned(sel_r, 3)) & sonaren_r)));  -- a new ping: tick 0
-            active_r   <= true;
-            phase_r    <= 0;
-            init_r     <= '0';
-            captured_r <= false;
-            pings_r    <= (pings_r + 1) mod 65536;
-          else
-            phase_r <= phase_r + 1;
-            if phase_r + 1 = INIT_TICK_c then
-              init_r <= '1';
-            end if;
-            if phase_r >= LISTEN_FIRST_c and phase_r <= LISTEN_LAST_c and echo_i = '1' and not captured_r then
-              store_v    := true;
-              echo_v     := '1';
-              raw_v      := phase_r - (INIT_TICK_c - 1);
-              captured_r <= true;
-            end if;
-          end if;
+          tick_v    := true;
+          start_v   := not active_r or phase_r = PING_END_c;
+          -- (a phase in the listening window is a ping in progress, before its end)
+          capture_v := phase_r >= LISTEN_FIRST_c and phase_r <= LISTEN_LAST_c
+                       and echo_i = '1' and not captured_r;
         end if;
         -- OUTs (after the tick: a write of 0 aborts the ping at this very edge)
-        if cs_i = '1' and io_write_i = '1' then
-          wr16_v := io_addr_i = "10000";
-          if wr16_v then
-            alarm_r <= unsigned(io_data_i);
-          end if;
-          if io_addr_i = "10010" then
-            sonaren_r <= io_data_i(7 downto 0);
-            if io_data_i(7 downto 0) = x"00" then
-              active_r   <= false;
-              phase_r    <= 0;
-              init_r     <= '0';
-              captured_r <= false;
-            end if;
+        out_v   := cs_i = '1' and io_write_i = '1';
+        wr16_v  := out_v and io_addr_i = "10000";
+        abort_v := out_v and io_addr_i = "10010" and io_data_i(7 downto 0) = x"00";
+        if wr16_v then
+          alarm_r <= unsigned(io_data_i);
+        end if;
+        if out_v and io_addr_i = "10010" then
+          sonaren_r <= io_data_i(7 downto 0);
+        end if;
+        -- the ping: a new one at tick 0 on the next enabled sonar, else the next tick
+        if start_v then
+          sel_r   <= NEXT_c(to_integer(unsigned(std_logic_vector(to_unsigned(sel_r, 3)) & sonaren_r)));
+          pings_r <= (pings_r + 1) mod 65536;
+        end if;
+        if abort_v or start_v then
+          active_r   <= not abort_v;
+          phase_r    <= 0;
+          captured_r <= false;
+        elsif tick_v then
+          phase_r <= phase_r + 1;
+          if capture_v then
+            captured_r <= true;
           end if;
         end if;
+        -- sel's readings: at a capture, or at a ping's end without an echo
+        store_v := capture_v or (start_v and active_r and not captured_r);
         if store_v or wr16_v then
           if wr16_v then                            -- the alarm distance after this edge
             alarm_v := unsigned(io_data_i);
@@ -175,13 +179,19 @@ begin
             end loop;
           end if;
           if store_v then
-            -- sel's readings (one write site each; 17 x raw also without an echo, unused then)
-            if echo_v = '1' then
-              word_v := to_unsigned(raw_v, 16) & to_unsigned(17 * raw_v - 50, 16);
-            else
-              word_v := x"FFFF" & x"FFFF";
+            -- (one write site each, for the RAMs; 17 x raw also without an echo, unused then)
+            echo_v  := '0';
+            raw_v   := 0;
+            rawr_v  := x"FFFF";
+            distr_v := x"FFFF";
+            if capture_v then
+              echo_v  := '1';
+              raw_v   := phase_r - (INIT_TICK_c - 1);
+              rawr_v  := to_unsigned(raw_v, 16);
+              distr_v := to_unsigned(17 * raw_v - 50, 16);
             end if;
-            reading_mem(sel_r) <= word_v;
+            raw_mem(sel_r)  <= rawr_v;
+            dist_mem(sel_r) <= distr_v;
             for k in 0 to 7 loop
               if sel_r = k then
                 echo_flags_r(k) <= echo_v;
@@ -196,7 +206,7 @@ begin
               end if;
             end loop;
             mask_v := std_logic_vector(shift_left(to_unsigned(1, 8), sel_r));
-            if echo_v = '1' and 17 * raw_v <= to_integer(alarm_v) then
+            if capture_v and 17 * raw_v <= to_integer(alarm_v) then
               near_v := near_v or mask_v;
             else
               near_v := near_v and not mask_v;
@@ -216,7 +226,7 @@ begin
     if cs_i = '1' and io_write_i = '0' then
       if io_addr_i(4 downto 3) = "00" then              -- raw: 0xFFFF when idle or disabled
         if shift_right(unsigned(sonaren_r), i_v)(0) = '1' then
-          rdata_o <= std_logic_vector(reading_mem(i_v)(31 downto 16));
+          rdata_o <= std_logic_vector(raw_mem(i_v));
         else
           rdata_o <= x"FFFF";
         end if;
@@ -224,7 +234,7 @@ begin
         if sonaren_r /= x"00" and shift_right(unsigned(sonaren_r), i_v)(0) = '0' then
           rdata_o <= x"FFFF";
         else
-          rdata_o <= std_logic_vector(reading_mem(i_v)(15 downto 0));
+          rdata_o <= std_logic_vector(dist_mem(i_v));
         end if;
       elsif io_addr_i = "10000" then                    -- alarm flags
         rdata_o <= x"00" & (near_r and sonaren_r);
@@ -235,7 +245,7 @@ begin
   end process read_mux;
 
   sel_o     <= std_logic_vector(to_unsigned(sel_r, 3));
-  init_o    <= init_r;
+  init_o    <= '1' when phase_r >= INIT_TICK_c else '0';  -- from tick 101 to the ping's end
   sonaren_o <= sonaren_r;
   phase_o   <= std_logic_vector(to_unsigned(phase_r, 9));
   active_o  <= '1' when active_r else '0';

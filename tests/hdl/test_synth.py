@@ -69,13 +69,13 @@ SYNTH_ROWS: tuple[SynthRow, ...] = (
     SynthRow("slcd", ("slcd.vhd",), {"BOARD_PROFILE": 1}),
     SynthRow("slcd", ("slcd.vhd",), {"BOARD_PROFILE": 2}),
     # the whole board with the robot's entities (MEM_INIT_FILE ""), each profile
-    SynthRow("de2_top", BOARD_FILES, {"BOARD_PROFILE": 0}, rams=2),
-    SynthRow("de2_top", BOARD_FILES, {"BOARD_PROFILE": 1}, rams=2),
+    SynthRow("de2_top", BOARD_FILES, {"BOARD_PROFILE": 0}, rams=3),
+    SynthRow("de2_top", BOARD_FILES, {"BOARD_PROFILE": 1}, rams=3),
     SynthRow("de2_top", BOARD_FILES, {"BOARD_PROFILE": 2, "CLK_HZ": 12_500_000, "DIVIDER_PHASE": 777_777},
-             rams=2),
-    SynthRow("de2_top", BOARD_FILES, {"RUNTIME_CFG": True}, rams=2),   # the Verilator engine's board
+             rams=3),
+    SynthRow("de2_top", BOARD_FILES, {"RUNTIME_CFG": True}, rams=3),   # the Verilator engine's board
     # owner: robot
-    SynthRow("sonar", ("sonar.vhd",), rams=1),       # the stored readings (raw, DIST)
+    SynthRow("sonar", ("sonar.vhd",), rams=2),       # the stored readings (raw; DIST)
     SynthRow("vel_control", ("vel_control.vhd",)),
     SynthRow("vel_control", ("vel_control.vhd",), {"NEGATE_CMD": True}),
     SynthRow("robot_io", ("vel_control.vhd", "robot_io.vhd")),
