@@ -78,32 +78,40 @@ begin
     variable first_v  : boolean := false;          -- this step's first access is latched
     variable word_v   : std_logic_vector(31 downto 0);   -- the word of mapped_i with IR's address
     variable device_v : unsigned(31 downto 0);     -- that word from IR's address down
+    variable hit_v    : boolean;                   -- this edge counts an access
   begin
     if rising_edge(clk_i) then
       if step_i /= step_v then                      -- a new plant step from this edge on
         first_v := false;
       end if;
       step_v := step_i;
-      if ir_i(7) = '0' then
-        if ir_i(6) = '0' then
-          if ir_i(5) = '0' then word_v := mapped_i(31 downto 0);
-          else                  word_v := mapped_i(63 downto 32); end if;
+      -- the strobe clock ending here, unless this edge resets SCOMP (the devices with it), to an
+      -- address with no device. Without a strobe the word is all ones (as if a device answered):
+      -- a netlist then chooses among the eight words only at a strobe clock (a 32-bit mux on
+      -- the strobe; a 1-bit decision there became an AND, both sides built at every clock)
+      word_v := (others => '1');
+      if io_cycle_i = '1' and rstn_i = '1' then
+        if ir_i(7) = '0' then
+          if ir_i(6) = '0' then
+            if ir_i(5) = '0' then word_v := mapped_i(31 downto 0);
+            else                  word_v := mapped_i(63 downto 32); end if;
+          else
+            if ir_i(5) = '0' then word_v := mapped_i(95 downto 64);
+            else                  word_v := mapped_i(127 downto 96); end if;
+          end if;
         else
-          if ir_i(5) = '0' then word_v := mapped_i(95 downto 64);
-          else                  word_v := mapped_i(127 downto 96); end if;
-        end if;
-      else
-        if ir_i(6) = '0' then
-          if ir_i(5) = '0' then word_v := mapped_i(159 downto 128);
-          else                  word_v := mapped_i(191 downto 160); end if;
-        else
-          if ir_i(5) = '0' then word_v := mapped_i(223 downto 192);
-          else                  word_v := mapped_i(255 downto 224); end if;
+          if ir_i(6) = '0' then
+            if ir_i(5) = '0' then word_v := mapped_i(159 downto 128);
+            else                  word_v := mapped_i(191 downto 160); end if;
+          else
+            if ir_i(5) = '0' then word_v := mapped_i(223 downto 192);
+            else                  word_v := mapped_i(255 downto 224); end if;
+          end if;
         end if;
       end if;
       device_v := shift_right(unsigned(word_v), to_integer(unsigned(ir_i(4 downto 0))));
-      -- the strobe clock ending here, unless this edge resets SCOMP (the devices with it)
-      if io_cycle_i = '1' and rstn_i = '1' and device_v(0) /= '1' then
+      hit_v    := device_v(0) /= '1';
+      if hit_v then
         count_r <= count_r + 1;
         if not first_v then
           first_v := true;
