@@ -66,6 +66,12 @@ architecture rtl of sonar is
     end if;
   end function key_of;
 
+  -- what a tick does to the ping: nothing (no sonar enabled), start one (tick 0), count a
+  -- tick, count a tick and capture sel's echo
+  type ping_step_t is (NONE, START, ADVANCE, CAPTURE);
+  -- an OUT that changes a register: none, the alarm distance, SONAREN = 0, another SONAREN
+  type sonar_out_t is (NO_OUT, ALARM_OUT, SONAREN_0_OUT, SONAREN_OUT);
+
   -- the next enabled transducer after cur (ascending, wrapping; cur itself when it is the
   -- only one), as a table indexed by cur & mask: a ROM in synthesis, no search at run time
   type next_table_t is array (0 to 8 * 256 - 1) of integer range 0 to 7;
@@ -93,17 +99,19 @@ begin
   -- The registers change only at a 10 kHz tick or an OUT to the sonar: the rest of the
   -- clocks test rstn_i and that (GHDL runs this at every clock and executes only the
   -- statements it reaches; a netlist holds every register under that one condition). Under
-  -- it the tick's decisions come first, as variables false unless set in the tick's branch,
-  -- and the registers follow from them: a netlist then builds each decision only at a tick
-  -- (a mux on the tick's condition), not at every clock as a term shared by the registers.
+  -- it the tick's decision comes first, as a ping_step_t (NONE unless set in the tick's
+  -- branch), and the registers follow from it: a netlist then builds the decision only at a
+  -- tick (a 2-bit mux on the tick's condition; 1-bit decisions there became ANDs, built at
+  -- every clock as terms shared by the registers).
   control : process (clk_i)
+    variable step_v    : ping_step_t;            -- what this edge's tick does to the ping
     variable tick_v    : boolean;                -- a tick with a sonar enabled (before this edge)
     variable start_v   : boolean;                -- ... that starts a ping (tick 0)
     variable capture_v : boolean;                -- ... that captures sel's echo
     variable store_v   : boolean;                -- this edge ends or captures sel's ping
     variable echo_v    : std_logic;              -- store_v with an echo
     variable raw_v     : integer range 0 to 511; -- a capture's raw: the tick after the sample - 101
-    variable out_v     : boolean;                -- an OUT to the sonar
+    variable out_v     : sonar_out_t;            -- this edge's OUT to the sonar
     variable wr16_v    : boolean;                -- an OUT of the alarm distance
     variable abort_v   : boolean;                -- an OUT of SONAREN = 0
     variable rawr_v    : unsigned(15 downto 0);  -- sel's raw register after a store
@@ -122,25 +130,38 @@ begin
         captured_r <= false;
         sel_r      <= 0;
       elsif tick_i = '1' or (cs_i = '1' and io_write_i = '1') then
-        -- the 10 kHz controller's decisions (uses the SONAREN before this edge)
-        tick_v    := false;
-        start_v   := false;
-        capture_v := false;
+        -- the 10 kHz controller's decision (uses the SONAREN before this edge)
+        step_v := NONE;
         if tick_i = '1' and sonaren_r /= x"00" then
-          tick_v    := true;
-          start_v   := not active_r or phase_r = PING_END_c;
-          -- (a phase in the listening window is a ping in progress, before its end)
-          capture_v := phase_r >= LISTEN_FIRST_c and phase_r <= LISTEN_LAST_c
-                       and echo_i = '1' and not captured_r;
+          if not active_r or phase_r = PING_END_c then
+            step_v := START;
+          elsif phase_r >= LISTEN_FIRST_c and phase_r <= LISTEN_LAST_c
+                and echo_i = '1' and not captured_r then
+            step_v := CAPTURE;
+          else
+            step_v := ADVANCE;
+          end if;
         end if;
-        -- OUTs (after the tick: a write of 0 aborts the ping at this very edge)
-        out_v   := cs_i = '1' and io_write_i = '1';
-        wr16_v  := out_v and io_addr_i = "10000";
-        abort_v := out_v and io_addr_i = "10010" and io_data_i(7 downto 0) = x"00";
+        tick_v    := step_v /= NONE;
+        start_v   := step_v = START;
+        capture_v := step_v = CAPTURE;
+        -- OUTs (after the tick: a write of 0 aborts the ping at this very edge), decided the same way
+        out_v := NO_OUT;
+        if cs_i = '1' and io_write_i = '1' then
+          if io_addr_i = "10000" then
+            out_v := ALARM_OUT;
+          elsif io_addr_i = "10010" and io_data_i(7 downto 0) = x"00" then
+            out_v := SONAREN_0_OUT;
+          elsif io_addr_i = "10010" then
+            out_v := SONAREN_OUT;
+          end if;
+        end if;
+        wr16_v  := out_v = ALARM_OUT;
+        abort_v := out_v = SONAREN_0_OUT;
         if wr16_v then
           alarm_r <= unsigned(io_data_i);
         end if;
-        if out_v and io_addr_i = "10010" then
+        if abort_v or out_v = SONAREN_OUT then
           sonaren_r <= io_data_i(7 downto 0);
         end if;
         -- the ping: a new one at tick 0 on the next enabled sonar, else the next tick
