@@ -124,9 +124,14 @@ begin
       dbg_data_o => dbg_data_o
     );
 
-  -- the read mux: each device drives x"0000" unless it answers an IN, one driver
+  -- the read mux: each device drives x"0000" unless it answers an IN, one driver. Every
+  -- device's select includes io_cycle and not io_write, so outside an IN's strobe clock
+  -- the OR is x"0000" anyway: the gate changes no value, but it lets the Verilator model
+  -- skip the devices' read multiplexers in the other clocks (it evaluates this net at
+  -- every clock, for SCOMP's EX_IN and the LCD's live bus)
   timer_rdata <= timer_count when cs_timer = '1' and io_write = '0' else (others => '0');
-  io_data_in  <= regs_rdata or timer_rdata or robot_rdata or sonar_rdata;
+  io_data_in  <= regs_rdata or timer_rdata or robot_rdata or sonar_rdata when io_cycle = '1' and io_write = '0'
+                 else (others => '0');
   live_bus    <= io_data_out or io_data_in;
 
   time_base : entity work.timebase

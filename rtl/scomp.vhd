@@ -156,8 +156,9 @@ begin
     variable pc_n_v    : natural range 0 to MEM_WORDS_c - 1 := 0;  -- PC as a number (FETCH counts it)
     variable xreg_v    : word_t := (others => '0');
     variable yreg_v    : word_t := (others => '0');
-    variable lo_v      : word_t := (others => '0');
-    variable hi_v      : word_t := (others => '0');
+    -- MULT's product {HI,LO}: one 32-bit register (HI = 31..16, LO = 15..0), so the
+    -- product has one reader and the Verilator model forms it only in EX_MULT
+    variable hilo_v    : std_logic_vector(31 downto 0) := (others => '0');
     variable remai_v   : word_t := (others => '0');
     variable opcode_v  : opcode_t := 0;             -- IR[15:10], decoded in DECODE
     variable halt_v    : boolean := false;
@@ -429,15 +430,14 @@ begin
             yreg_v := std_logic_vector(unsigned(yreg_v) + 1);
             goto_fetch;
           when EX_MULT =>                      -- {HI,LO} <- signed(AC) * signed(M[x]); AC unchanged
-            lo_v := mult_product(15 downto 0);
-            hi_v := mult_product(31 downto 16);
+            hilo_v := mult_product;
             mult_sel <= '0';
             goto_fetch;
           when EX_MLO =>
-            set_ac(lo_v);
+            set_ac(hilo_v(15 downto 0));
             goto_fetch;
           when EX_MHI =>
-            set_ac(hi_v);
+            set_ac(hilo_v(31 downto 16));
             goto_fetch;
           when EX_DIV =>
             set_ac(div_quotient);
