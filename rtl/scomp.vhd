@@ -161,7 +161,6 @@ begin
     variable hilo_v    : std_logic_vector(31 downto 0) := (others => '0');
     variable remai_v   : word_t := (others => '0');
     variable opcode_v  : opcode_t := 0;             -- IR[15:10], decoded in DECODE
-    variable halt_v    : boolean := false;
     -- the return stack: a shift register, (0) the top; 0 at configuration, not reset
     variable stack_v   : stack_t := (others => (others => '0'));
 
@@ -181,7 +180,6 @@ begin
     begin
       state_v := FETCH;
       ram_addr_reg <= pc;
-      fetch_o <= '1';
     end procedure goto_fetch;
 
     -- a jump (JUMP, a taken JNEG/JPOS/JZERO, CALL, RETURN, reset): PC <- a, and the
@@ -191,7 +189,6 @@ begin
       set_pc(a);
       state_v := FETCH;
       ram_addr_reg <= a;
-      fetch_o <= '1';
     end procedure jump_fetch;
 
     -- a + b modulo 2^16
@@ -203,26 +200,19 @@ begin
   begin
     if rising_edge(clk_i) then
       if rstn_i = '0' then
-        -- held in RESET: PC, AC and the memory-write flag cleared, the IO strobes dropped
+        -- held in RESET: PC and AC cleared, the IO strobes and the memory-write flag
+        -- dropped (they follow the state: below)
         state_v := RESET;
         set_pc((others => '0'));
         set_ac(x"0000");
-        mw <= '0';
-        io_cycle_o <= '0';
-        io_write_o <= '0';
         io_data_o  <= (others => '0');
-        mult_sel <= '0'; div_sel <= '0'; shift2_sel <= '0'; rotate_sel <= '0';
-        addr_from_mdr <= '0';
-        fetch_o <= '0';
-        if halt_v then
-          halt_v := false;
+        if halt_o = '1' then
           halt_o <= '0';
         end if;
       else
         case state_v is
           when RESET =>                        -- one clock after rstn_i rises
             set_ac(x"0000");
-            mw <= '0';
             jump_fetch((others => '0'));
 
           when FETCH =>                        -- the RAM reads M[PC]
@@ -233,21 +223,17 @@ begin
               pc_n_v := pc_n_v + 1;
             end if;
             pc <= std_logic_vector(to_unsigned(pc_n_v, 10));
-            addr_from_mdr <= '1';              -- DECODE reads M[IR[9:0]] of the fetched word
-            fetch_o <= '0';
-            state_v := DECODE;
+            state_v := DECODE;                 -- it reads M[IR[9:0]] of the fetched word
 
           when DECODE =>                       -- mdr = the instruction; the RAM reads M[IR[9:0]]
             ir <= mdr;
             opcode_v := to_integer(unsigned(mdr(15 downto 10)));
             ram_addr_reg <= mdr(9 downto 0);
-            addr_from_mdr <= '0';
             case opcode_v is
               when OP_LOAD_c | OP_LOADI_c => state_v := EX_LOAD;   -- LOADI = LOAD (2011)
               when OP_STORE_c  =>
                 ram_wdata <= ac;
-                mw <= '1';                     -- M[x] written at the end of the 3rd clock
-                state_v := EX_STORE;
+                state_v := EX_STORE;           -- M[x] written at the end of the 3rd clock
               when OP_ADD_c    => state_v := EX_ADD;
               when OP_SUB_c    => state_v := EX_SUB;
               when OP_JUMP_c   => state_v := EX_JUMP;
@@ -263,16 +249,13 @@ begin
                 shift_direction <= mdr(4);      -- IR[4] = 1: right
                 state_v := EX_SHIFT;
               when OP_ADDI_c   => state_v := EX_ADDI;
-              when OP_ILOAD_c  =>
-                addr_from_mdr <= '1';           -- the 3rd clock reads M[M[x][9:0]]
-                state_v := EX_ILOAD;
+              when OP_ILOAD_c  => state_v := EX_ILOAD;  -- it reads M[M[x][9:0]]
               when OP_ISTORE_c => state_v := EX_ISTORE;
               when OP_CALL_c   => state_v := EX_CALL;
               when OP_RETURN_c => state_v := EX_RETURN;
               when OP_IN_c     =>
                 io_addr_o  <= mdr(7 downto 0);
-                io_cycle_o <= '1';             -- the 3rd clock
-                state_v := EX_IN;
+                state_v := EX_IN;              -- the strobe: the 3rd clock
               when OP_OUT_c    =>
                 io_addr_o <= mdr(7 downto 0);
                 io_data_o <= ac;             -- the 3rd and 4th clocks
@@ -285,22 +268,18 @@ begin
               when OP_INCY_c   => state_v := EX_INCY;
               when OP_MULT_c   =>
                 mult_a <= ac;
-                mult_sel <= '1';
                 state_v := EX_MULT;
               when OP_MLO_c    => state_v := EX_MLO;
               when OP_MHI_c    => state_v := EX_MHI;
               when OP_SHIFT2_c =>
                 shift2_data <= ac;
-                shift2_sel <= '1';
                 state_v := EX_SHIFT2;
               when OP_DIV_c    =>
                 div_a <= ac;
-                div_sel <= '1';
                 state_v := EX_DIV;
               when OP_DREM_c   => state_v := EX_DREM;
               when OP_SHIFT3_c =>
                 rotate_data <= ac;
-                rotate_sel <= '1';
                 state_v := EX_SHIFT3;
               when others      =>              -- NOP and the reserved codes: 2 clocks
                 goto_fetch;
@@ -311,7 +290,6 @@ begin
             set_ac(mdr);
             goto_fetch;
           when EX_STORE =>
-            mw <= '0';
             state_v := EX_STORE2;
           when EX_STORE2 =>
             goto_fetch;
@@ -322,9 +300,8 @@ begin
             set_ac(std_logic_vector(unsigned(ac) - unsigned(mdr)));
             goto_fetch;
           when EX_JUMP =>
-            if ir(9 downto 0) = inst_addr_v and not halt_v then
-              halt_v := true;                  -- a JUMP to its own address
-              halt_o <= '1';
+            if ir(9 downto 0) = inst_addr_v and halt_o = '0' then
+              halt_o <= '1';                   -- a JUMP to its own address
             end if;
             jump_fetch(ir(9 downto 0));
           when EX_JNEG =>
@@ -359,17 +336,14 @@ begin
             goto_fetch;
           when EX_SHIFT2 =>
             set_ac(shift2_result);
-            shift2_sel <= '0';
             goto_fetch;
           when EX_SHIFT3 =>
             set_ac(rotate_result);
-            rotate_sel <= '0';
             goto_fetch;
           when EX_ADDI =>                      -- AC + sign_extend(IR[9:0])
             set_ac(add16(ac, (15 downto 10 => ir(9)) & ir(9 downto 0)));
             goto_fetch;
           when EX_ILOAD =>                     -- mdr = the pointer; the RAM reads M[pointer]
-            addr_from_mdr <= '0';
             state_v := EX_ILOAD2;
           when EX_ILOAD2 =>
             set_ac(mdr);
@@ -377,10 +351,8 @@ begin
           when EX_ISTORE =>                    -- mdr = the pointer
             ram_addr_reg <= mdr(9 downto 0);
             ram_wdata <= ac;
-            mw <= '1';                         -- M[pointer] written at the end of the 4th clock
-            state_v := EX_ISTORE2;
+            state_v := EX_ISTORE2;             -- M[pointer] written at the end of the 4th clock
           when EX_ISTORE2 =>
-            mw <= '0';
             state_v := EX_ISTORE3;
           when EX_ISTORE3 =>
             goto_fetch;
@@ -400,15 +372,10 @@ begin
               severity failure;
             -- pragma translate_on
             set_ac(clean(io_data_i));          -- in hardware a plain wire
-            io_cycle_o <= '0';
             goto_fetch;
           when EX_OUT =>                       -- the 3rd clock: data on the bus; the 4th: the strobe
-            io_cycle_o <= '1';
-            io_write_o <= '1';
             state_v := EX_OUT2;
           when EX_OUT2 =>                      -- devices latch at the end of this clock
-            io_cycle_o <= '0';
-            io_write_o <= '0';
             io_data_o  <= (others => '0');
             goto_fetch;
           when EX_LOADX =>
@@ -431,7 +398,6 @@ begin
             goto_fetch;
           when EX_MULT =>                      -- {HI,LO} <- signed(AC) * signed(M[x]); AC unchanged
             hilo_v := mult_product;
-            mult_sel <= '0';
             goto_fetch;
           when EX_MLO =>
             set_ac(hilo_v(15 downto 0));
@@ -442,12 +408,47 @@ begin
           when EX_DIV =>
             set_ac(div_quotient);
             remai_v := div_remain;
-            div_sel <= '0';
             goto_fetch;
           when EX_DREM =>
             set_ac(remai_v);
             goto_fetch;
         end case;
+      end if;
+      -- The flags that follow the state, each '1' exactly in the clocks of its states,
+      -- from the next state (state_v now): the values the states that enter and leave
+      -- them used to set and clear, but each one comparison instead of a multiplexer
+      -- over those states (the Verilator model evaluates it at every clock); assigned
+      -- only when they change (GHDL: no transaction in the other clocks).
+      if (fetch_o = '1') /= (state_v = FETCH) then
+        fetch_o <= not fetch_o;
+      end if;
+      -- the RAM address is the RAM output: IR[9:0] in DECODE, the pointer in EX_ILOAD
+      if (addr_from_mdr = '1') /= (state_v = DECODE or state_v = EX_ILOAD) then
+        addr_from_mdr <= not addr_from_mdr;
+      end if;
+      -- STORE's and ISTORE's write at the end of the 3rd / 4th clock
+      if (mw = '1') /= (state_v = EX_STORE or state_v = EX_ISTORE2) then
+        mw <= not mw;
+      end if;
+      -- the strobe: IN's 3rd clock, OUT's 4th
+      if (io_cycle_o = '1') /= (state_v = EX_IN or state_v = EX_OUT2) then
+        io_cycle_o <= not io_cycle_o;
+      end if;
+      if (io_write_o = '1') /= (state_v = EX_OUT2) then
+        io_write_o <= not io_write_o;
+      end if;
+      -- the LPM units' operand isolation: each takes MDR only in its 3rd clock
+      if (mult_sel = '1') /= (state_v = EX_MULT) then
+        mult_sel <= not mult_sel;
+      end if;
+      if (div_sel = '1') /= (state_v = EX_DIV) then
+        div_sel <= not div_sel;
+      end if;
+      if (shift2_sel = '1') /= (state_v = EX_SHIFT2) then
+        shift2_sel <= not shift2_sel;
+      end if;
+      if (rotate_sel = '1') /= (state_v = EX_SHIFT3) then
+        rotate_sel <= not rotate_sel;
       end if;
       if WAVE_STATE then
         state_pos <= state_t'pos(state_v);
