@@ -82,24 +82,25 @@ architecture rtl of scomp is
   signal ram_wdata     : std_logic_vector(15 downto 0) := (others => '0');
   signal mdr           : std_logic_vector(15 downto 0);  -- the RAM output: M[address at the last edge]
 
-  -- LPM units. Operand A (AC, or SHIFT's IR field) is loaded in DECODE;
-  -- operand B is the RAM output (MDR) in the execute clock, passed (as <unit>_b)
-  -- only while the unit's select is high (operand isolation: idle units stay still).
-  signal mult_sel, div_sel, shift2_sel, rotate_sel : std_logic := '0';  -- the unit's 3rd clock
-  signal mult_b, div_b, shift2_b, rotate_b : std_logic_vector(15 downto 0);  -- MDR or 0
-  signal mult_a, div_a   : std_logic_vector(15 downto 0) := (others => '0');
+  -- LPM units. Operand A is AC, loaded into lpm_a in DECODE of SHIFT, SHIFT2, SHIFT3,
+  -- MULT and DIV (one register for all five: one instruction runs at a time, and idle
+  -- units keep still while other instructions change AC); operand B is the RAM output
+  -- (MDR) in the execute clock of SHIFT2, SHIFT3, MULT and DIV, passed as lpm_b only
+  -- while lpm_sel is high (operand isolation: x"0000" in the other clocks). Each
+  -- unit's result has one reader (a register's load in its execute state), so the
+  -- Verilator model forms it only there.
+  signal lpm_sel         : std_logic := '0';  -- the 3rd clock of SHIFT2, SHIFT3, MULT, DIV
+  signal lpm_a           : std_logic_vector(15 downto 0) := (others => '0');
+  signal lpm_b           : std_logic_vector(15 downto 0);  -- MDR or 0
   signal mult_product    : std_logic_vector(31 downto 0);
   signal div_quotient    : std_logic_vector(15 downto 0);
   signal div_remain      : std_logic_vector(15 downto 0);
-  signal shift_data      : std_logic_vector(15 downto 0) := (others => '0');  -- SHIFT
-  signal shift_distance  : std_logic_vector(3 downto 0) := (others => '0');
-  signal shift_direction : std_logic := '0';
+  signal shift_distance  : std_logic_vector(3 downto 0) := (others => '0');  -- SHIFT: IR[3:0]
+  signal shift_direction : std_logic := '0';                                 -- SHIFT: IR[4]
   signal shift_result    : std_logic_vector(15 downto 0);
-  signal shift2_data     : std_logic_vector(15 downto 0) := (others => '0');  -- SHIFT2
   signal shift2_result   : std_logic_vector(15 downto 0);
-  signal rotate_data     : std_logic_vector(15 downto 0) := (others => '0');  -- SHIFT3
   signal rotate_result   : std_logic_vector(15 downto 0);
-  signal shift2_direction, rotate_direction : std_logic;  -- M[x][4] = 0: right (LPM '1')
+  signal lpm_b_direction : std_logic;  -- SHIFT2/SHIFT3: M[x][4] = 0 right (LPM '1')
 begin
 
   memory : entity work.scomp_ram
@@ -110,40 +111,33 @@ begin
 
   mar <= mdr(9 downto 0) when addr_from_mdr = '1' else ram_addr_reg;
 
-  -- each unit's MDR operand, x"0000" outside its instruction's 3rd clock
-  lpm_operands : process (mdr, mult_sel, div_sel, shift2_sel, rotate_sel)
-  begin
-    mult_b   <= mdr when mult_sel = '1' else (others => '0');
-    div_b    <= mdr when div_sel = '1' else (others => '0');
-    shift2_b <= mdr when shift2_sel = '1' else (others => '0');
-    rotate_b <= mdr when rotate_sel = '1' else (others => '0');
-  end process lpm_operands;
-  shift2_direction <= not shift2_b(4);
-  rotate_direction <= not rotate_b(4);
+  -- the units' MDR operand, x"0000" outside their instructions' 3rd clock
+  lpm_b <= mdr when lpm_sel = '1' else (others => '0');
+  lpm_b_direction <= not lpm_b(4);
 
   multiplier : entity work.lpm_mult16
-    port map (dataa_i => mult_a, datab_i => mult_b, result_o => mult_product);
+    port map (dataa_i => lpm_a, datab_i => lpm_b, result_o => mult_product);
 
   divider : entity work.lpm_divide16
-    port map (numer_i => div_a, denom_i => div_b, quotient_o => div_quotient, remain_o => div_remain);
+    port map (numer_i => lpm_a, denom_i => lpm_b, quotient_o => div_quotient, remain_o => div_remain);
 
   -- SHIFT: by IR[3:0], IR[4] = 1 right (the LPM's direction '1' = right)
   shifter : entity work.lpm_clshift16
     generic map (SHIFTTYPE => "LOGICAL")
-    port map (data_i => shift_data, distance_i => shift_distance,
+    port map (data_i => lpm_a, distance_i => shift_distance,
               direction_i => shift_direction, result_o => shift_result);
 
   -- SHIFT2: by M[x][3:0], M[x][4] = 0 right
   shifter2 : entity work.lpm_clshift16
     generic map (SHIFTTYPE => "LOGICAL")
-    port map (data_i => shift2_data, distance_i => shift2_b(3 downto 0),
-              direction_i => shift2_direction, result_o => shift2_result);
+    port map (data_i => lpm_a, distance_i => lpm_b(3 downto 0),
+              direction_i => lpm_b_direction, result_o => shift2_result);
 
   -- SHIFT3: rotate by M[x][3:0], M[x][4] = 0 right
   rotator : entity work.lpm_clshift16
     generic map (SHIFTTYPE => "ROTATE")
-    port map (data_i => rotate_data, distance_i => rotate_b(3 downto 0),
-              direction_i => rotate_direction, result_o => rotate_result);
+    port map (data_i => lpm_a, distance_i => lpm_b(3 downto 0),
+              direction_i => lpm_b_direction, result_o => rotate_result);
 
   -- The CPU: one clocked process. AC, PC and IR are signals (above; each is read only
   -- in clocks after the one that loads it), the other registers variables; the ports
@@ -244,7 +238,7 @@ begin
               when OP_OR_c     => state_v := EX_OR;
               when OP_XOR_c    => state_v := EX_XOR;
               when OP_SHIFT_c  =>
-                shift_data <= ac;
+                lpm_a <= ac;
                 shift_distance  <= mdr(3 downto 0);
                 shift_direction <= mdr(4);      -- IR[4] = 1: right
                 state_v := EX_SHIFT;
@@ -267,19 +261,19 @@ begin
               when OP_INCX_c   => state_v := EX_INCX;
               when OP_INCY_c   => state_v := EX_INCY;
               when OP_MULT_c   =>
-                mult_a <= ac;
+                lpm_a <= ac;
                 state_v := EX_MULT;
               when OP_MLO_c    => state_v := EX_MLO;
               when OP_MHI_c    => state_v := EX_MHI;
               when OP_SHIFT2_c =>
-                shift2_data <= ac;
+                lpm_a <= ac;
                 state_v := EX_SHIFT2;
               when OP_DIV_c    =>
-                div_a <= ac;
+                lpm_a <= ac;
                 state_v := EX_DIV;
               when OP_DREM_c   => state_v := EX_DREM;
               when OP_SHIFT3_c =>
-                rotate_data <= ac;
+                lpm_a <= ac;
                 state_v := EX_SHIFT3;
               when others      =>              -- NOP and the reserved codes: 2 clocks
                 goto_fetch;
@@ -437,18 +431,9 @@ begin
       if (io_write_o = '1') /= (state_v = EX_OUT2) then
         io_write_o <= not io_write_o;
       end if;
-      -- the LPM units' operand isolation: each takes MDR only in its 3rd clock
-      if (mult_sel = '1') /= (state_v = EX_MULT) then
-        mult_sel <= not mult_sel;
-      end if;
-      if (div_sel = '1') /= (state_v = EX_DIV) then
-        div_sel <= not div_sel;
-      end if;
-      if (shift2_sel = '1') /= (state_v = EX_SHIFT2) then
-        shift2_sel <= not shift2_sel;
-      end if;
-      if (rotate_sel = '1') /= (state_v = EX_SHIFT3) then
-        rotate_sel <= not rotate_sel;
+      -- the LPM units' operand isolation: MDR only in their instructions' 3rd clock
+      if (lpm_sel = '1') /= (state_v = EX_MULT or state_v = EX_DIV or state_v = EX_SHIFT2 or state_v = EX_SHIFT3) then
+        lpm_sel <= not lpm_sel;
       end if;
       if WAVE_STATE then
         state_pos <= state_t'pos(state_v);
