@@ -72,9 +72,10 @@ architecture rtl of scomp is
   alias pc : addr_t is pc_o;
   alias ir : word_t is ir_o;
 
-  -- RAM port A (MAR). The address is PC in FETCH, the fetched word's IR[9:0] in
-  -- DECODE (straight from the RAM output), the pointer read in ILOAD's first
-  -- execute clock, and otherwise the registered address.
+  -- RAM port A (MAR). The address is PC in FETCH (PC itself, while fetch_o is high:
+  -- no copy of it to load at every jump), the fetched word's IR[9:0] in DECODE
+  -- (straight from the RAM output), the pointer read in ILOAD's first execute clock,
+  -- and otherwise the registered address (IR[9:0] from DECODE, ISTORE's pointer).
   signal mar           : std_logic_vector(9 downto 0);
   signal ram_addr_reg  : std_logic_vector(9 downto 0) := (others => '0');
   signal addr_from_mdr : std_logic := '0';           -- address = RAM output (DECODE, EX_ILOAD)
@@ -109,7 +110,7 @@ begin
               dbg_clk_i => dbg_clk_i, dbg_addr_i => dbg_addr_i, dbg_data_o => dbg_data_o);
 
 
-  mar <= mdr(9 downto 0) when addr_from_mdr = '1' else ram_addr_reg;
+  mar <= pc when fetch_o = '1' else mdr(9 downto 0) when addr_from_mdr = '1' else ram_addr_reg;
 
   -- the units' MDR operand, x"0000" outside their instructions' 3rd clock
   lpm_b <= mdr when lpm_sel = '1' else (others => '0');
@@ -173,7 +174,6 @@ begin
     procedure goto_fetch is
     begin
       state_v := FETCH;
-      ram_addr_reg <= pc;
     end procedure goto_fetch;
 
     -- a jump (JUMP, a taken JNEG/JPOS/JZERO, CALL, RETURN, reset): PC <- a, and the
@@ -182,7 +182,6 @@ begin
     begin
       set_pc(a);
       state_v := FETCH;
-      ram_addr_reg <= a;
     end procedure jump_fetch;
 
     -- a + b modulo 2^16
