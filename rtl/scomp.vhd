@@ -80,7 +80,8 @@ architecture rtl of scomp is
   signal ram_addr_reg  : std_logic_vector(9 downto 0) := (others => '0');
   signal addr_from_mdr : std_logic := '0';           -- address = RAM output (DECODE, EX_ILOAD)
   signal mw            : std_logic := '0';           -- the memory-write flag (write at the end of this clock)
-  signal ram_wdata     : std_logic_vector(15 downto 0) := (others => '0');
+  -- The write data is AC itself: STORE and ISTORE leave AC as it was in DECODE until
+  -- after their write (a reset at the write's edge clears AC after the RAM took it).
   signal mdr           : std_logic_vector(15 downto 0);  -- the RAM output: M[address at the last edge]
 
   -- LPM units. Operand A is AC, loaded into lpm_a in DECODE of SHIFT, SHIFT2, SHIFT3,
@@ -106,9 +107,8 @@ begin
 
   memory : entity work.scomp_ram
     generic map (MEM_INIT_FILE => MEM_INIT_FILE)
-    port map (clk_i => clk_i, addr_i => mar, we_i => mw, wdata_i => ram_wdata, rdata_o => mdr,
+    port map (clk_i => clk_i, addr_i => mar, we_i => mw, wdata_i => ac, rdata_o => mdr,
               dbg_clk_i => dbg_clk_i, dbg_addr_i => dbg_addr_i, dbg_data_o => dbg_data_o);
-
 
   mar <= pc when fetch_o = '1' else mdr(9 downto 0) when addr_from_mdr = '1' else ram_addr_reg;
 
@@ -143,7 +143,8 @@ begin
   -- The CPU: one clocked process. AC, PC and IR are signals (above; each is read only
   -- in clocks after the one that loads it), the other registers variables; the ports
   -- and the signals to the RAM and the LPM units are registers loaded where they
-  -- change. The words are vectors (numeric_std arithmetic where they add): in
+  -- change, except the flags that follow the state (at the end: from the next state).
+  -- The words are vectors (numeric_std arithmetic where they add): in
   -- synthesis plain registers and adders, in GHDL no conversion on a load or a move.
   cpu : process (clk_i)
     variable state_v   : state_t := RESET;
@@ -224,9 +225,7 @@ begin
             ram_addr_reg <= mdr(9 downto 0);
             case opcode_v is
               when OP_LOAD_c | OP_LOADI_c => state_v := EX_LOAD;   -- LOADI = LOAD (2011)
-              when OP_STORE_c  =>
-                ram_wdata <= ac;
-                state_v := EX_STORE;           -- M[x] written at the end of the 3rd clock
+              when OP_STORE_c  => state_v := EX_STORE;  -- M[x] <- AC at the end of the 3rd clock
               when OP_ADD_c    => state_v := EX_ADD;
               when OP_SUB_c    => state_v := EX_SUB;
               when OP_JUMP_c   => state_v := EX_JUMP;
@@ -343,8 +342,7 @@ begin
             goto_fetch;
           when EX_ISTORE =>                    -- mdr = the pointer
             ram_addr_reg <= mdr(9 downto 0);
-            ram_wdata <= ac;
-            state_v := EX_ISTORE2;             -- M[pointer] written at the end of the 4th clock
+            state_v := EX_ISTORE2;             -- M[pointer] <- AC at the end of the 4th clock
           when EX_ISTORE2 =>
             state_v := EX_ISTORE3;
           when EX_ISTORE3 =>
@@ -431,7 +429,8 @@ begin
         io_write_o <= not io_write_o;
       end if;
       -- the LPM units' operand isolation: MDR only in their instructions' 3rd clock
-      if (lpm_sel = '1') /= (state_v = EX_MULT or state_v = EX_DIV or state_v = EX_SHIFT2 or state_v = EX_SHIFT3) then
+      if (lpm_sel = '1') /= (state_v = EX_MULT or state_v = EX_DIV or state_v = EX_SHIFT2
+                             or state_v = EX_SHIFT3) then
         lpm_sel <= not lpm_sel;
       end if;
       if WAVE_STATE then
