@@ -88,9 +88,10 @@ architecture rtl of scomp is
   -- MULT and DIV (one register for all five: one instruction runs at a time, and idle
   -- units keep still while other instructions change AC); operand B is the RAM output
   -- (MDR) in the execute clock of SHIFT2, SHIFT3, MULT and DIV, passed as lpm_b only
-  -- while lpm_sel is high (operand isolation: x"0000" in the other clocks). Each
-  -- unit's result has one reader (a register's load in its execute state), so the
-  -- Verilator model forms it only there.
+  -- while lpm_sel is high (operand isolation: x"0000" in the other clocks). The
+  -- product and the shifts have one reader each (a load in their execute state), so
+  -- the Verilator model forms them only there; the divider's quotient and remainder
+  -- share its division, which that model evaluates at every clock.
   signal lpm_sel         : std_logic := '0';  -- the 3rd clock of SHIFT2, SHIFT3, MULT, DIV
   signal lpm_a           : std_logic_vector(15 downto 0) := (others => '0');
   signal lpm_b           : std_logic_vector(15 downto 0);  -- MDR or 0
