@@ -61,6 +61,14 @@ architecture rtl of scomp is
     return r_v;
   end function clean;
 
+  function bit_of(b : boolean) return std_logic is
+  begin
+    if b then
+      return '1';
+    end if;
+    return '0';
+  end function bit_of;
+
   -- the state, for waveforms only, as its position in state_t (GHDL's VCD
   -- writer skips enumeration signals); 0 when WAVE_STATE is false
   signal state_pos : natural range 0 to state_t'pos(state_t'high) := 0;
@@ -158,6 +166,7 @@ begin
     variable hilo_v    : std_logic_vector(31 downto 0) := (others => '0');
     variable remai_v   : word_t := (others => '0');
     variable opcode_v  : opcode_t := 0;             -- IR[15:10], decoded in DECODE
+    variable on_v      : boolean;                   -- a flag that follows the state (at the end)
     -- the return stack: a shift register, (0) the top; 0 at configuration, not reset
     variable stack_v   : stack_t := (others => (others => '0'));
 
@@ -410,29 +419,36 @@ begin
       -- from the next state (state_v now): the values the states that enter and leave
       -- them used to set and clear, but each one comparison instead of a multiplexer
       -- over those states (the Verilator model evaluates it at every clock); assigned
-      -- only when they change (GHDL: no transaction in the other clocks).
-      if (fetch_o = '1') /= (state_v = FETCH) then
-        fetch_o <= not fetch_o;
+      -- only when they change (GHDL: no transaction in the other clocks), with the
+      -- comparison itself (the netlist's "changed ? new : old" is then just "new" to
+      -- the C++ compiler).
+      on_v := state_v = FETCH;
+      if (fetch_o = '1') /= on_v then
+        fetch_o <= bit_of(on_v);
       end if;
       -- the RAM address is the RAM output: IR[9:0] in DECODE, the pointer in EX_ILOAD
-      if (addr_from_mdr = '1') /= (state_v = DECODE or state_v = EX_ILOAD) then
-        addr_from_mdr <= not addr_from_mdr;
+      on_v := state_v = DECODE or state_v = EX_ILOAD;
+      if (addr_from_mdr = '1') /= on_v then
+        addr_from_mdr <= bit_of(on_v);
       end if;
       -- STORE's and ISTORE's write at the end of the 3rd / 4th clock
-      if (mw = '1') /= (state_v = EX_STORE or state_v = EX_ISTORE2) then
-        mw <= not mw;
+      on_v := state_v = EX_STORE or state_v = EX_ISTORE2;
+      if (mw = '1') /= on_v then
+        mw <= bit_of(on_v);
       end if;
       -- the strobe: IN's 3rd clock, OUT's 4th
-      if (io_cycle_o = '1') /= (state_v = EX_IN or state_v = EX_OUT2) then
-        io_cycle_o <= not io_cycle_o;
+      on_v := state_v = EX_IN or state_v = EX_OUT2;
+      if (io_cycle_o = '1') /= on_v then
+        io_cycle_o <= bit_of(on_v);
       end if;
-      if (io_write_o = '1') /= (state_v = EX_OUT2) then
-        io_write_o <= not io_write_o;
+      on_v := state_v = EX_OUT2;
+      if (io_write_o = '1') /= on_v then
+        io_write_o <= bit_of(on_v);
       end if;
       -- the LPM units' operand isolation: MDR only in their instructions' 3rd clock
-      if (lpm_sel = '1') /= (state_v = EX_MULT or state_v = EX_DIV or state_v = EX_SHIFT2
-                             or state_v = EX_SHIFT3) then
-        lpm_sel <= not lpm_sel;
+      on_v := state_v = EX_MULT or state_v = EX_DIV or state_v = EX_SHIFT2 or state_v = EX_SHIFT3;
+      if (lpm_sel = '1') /= on_v then
+        lpm_sel <= bit_of(on_v);
       end if;
       if WAVE_STATE then
         state_pos <= state_t'pos(state_v);
