@@ -61,6 +61,14 @@ architecture rtl of scomp is
     return r_v;
   end function clean;
 
+  function bit_of(b : boolean) return std_logic is
+  begin
+    if b then
+      return '1';
+    end if;
+    return '0';
+  end function bit_of;
+
   -- the state, for waveforms only, as its position in state_t (GHDL's VCD
   -- writer skips enumeration signals); 0 when WAVE_STATE is false
   signal state_pos : natural range 0 to state_t'pos(state_t'high) := 0;
@@ -72,83 +80,80 @@ architecture rtl of scomp is
   alias pc : addr_t is pc_o;
   alias ir : word_t is ir_o;
 
-  -- RAM port A (MAR). The address is PC in FETCH, the fetched word's IR[9:0] in
-  -- DECODE (straight from the RAM output), the pointer read in ILOAD's first
-  -- execute clock, and otherwise the registered address.
+  -- RAM port A (MAR). The address is PC in FETCH (PC itself, while fetch_o is high:
+  -- no copy of it to load at every jump), the fetched word's IR[9:0] in DECODE
+  -- (straight from the RAM output), the pointer read in ILOAD's first execute clock,
+  -- and otherwise the registered address (IR[9:0] from DECODE, ISTORE's pointer).
   signal mar           : std_logic_vector(9 downto 0);
   signal ram_addr_reg  : std_logic_vector(9 downto 0) := (others => '0');
   signal addr_from_mdr : std_logic := '0';           -- address = RAM output (DECODE, EX_ILOAD)
   signal mw            : std_logic := '0';           -- the memory-write flag (write at the end of this clock)
-  signal ram_wdata     : std_logic_vector(15 downto 0) := (others => '0');
+  -- The write data is AC itself: STORE and ISTORE leave AC as it was in DECODE until
+  -- after their write (a reset at the write's edge clears AC after the RAM took it).
   signal mdr           : std_logic_vector(15 downto 0);  -- the RAM output: M[address at the last edge]
 
-  -- LPM units. Operand A (AC, or SHIFT's IR field) is loaded in DECODE;
-  -- operand B is the RAM output (MDR) in the execute clock, passed (as <unit>_b)
-  -- only while the unit's select is high (operand isolation: idle units stay still).
-  signal mult_sel, div_sel, shift2_sel, rotate_sel : std_logic := '0';  -- the unit's 3rd clock
-  signal mult_b, div_b, shift2_b, rotate_b : std_logic_vector(15 downto 0);  -- MDR or 0
-  signal mult_a, div_a   : std_logic_vector(15 downto 0) := (others => '0');
+  -- LPM units. Operand A is AC, loaded into lpm_a in DECODE of SHIFT, SHIFT2, SHIFT3,
+  -- MULT and DIV (one register for all five: one instruction runs at a time, and idle
+  -- units keep still while other instructions change AC); operand B is the RAM output
+  -- (MDR) in the execute clock of SHIFT2, SHIFT3, MULT and DIV, passed as lpm_b only
+  -- while lpm_sel is high (operand isolation: x"0000" in the other clocks). The
+  -- product and the shifts have one reader each (a load in their execute state), so
+  -- the Verilator model forms them only there; the divider's quotient and remainder
+  -- share its division, which that model evaluates at every clock.
+  signal lpm_sel         : std_logic := '0';  -- the 3rd clock of SHIFT2, SHIFT3, MULT, DIV
+  signal lpm_a           : std_logic_vector(15 downto 0) := (others => '0');
+  signal lpm_b           : std_logic_vector(15 downto 0);  -- MDR or 0
   signal mult_product    : std_logic_vector(31 downto 0);
   signal div_quotient    : std_logic_vector(15 downto 0);
   signal div_remain      : std_logic_vector(15 downto 0);
-  signal shift_data      : std_logic_vector(15 downto 0) := (others => '0');  -- SHIFT
-  signal shift_distance  : std_logic_vector(3 downto 0) := (others => '0');
-  signal shift_direction : std_logic := '0';
+  signal shift_distance  : std_logic_vector(3 downto 0) := (others => '0');  -- SHIFT: IR[3:0]
+  signal shift_direction : std_logic := '0';                                 -- SHIFT: IR[4]
   signal shift_result    : std_logic_vector(15 downto 0);
-  signal shift2_data     : std_logic_vector(15 downto 0) := (others => '0');  -- SHIFT2
   signal shift2_result   : std_logic_vector(15 downto 0);
-  signal rotate_data     : std_logic_vector(15 downto 0) := (others => '0');  -- SHIFT3
   signal rotate_result   : std_logic_vector(15 downto 0);
-  signal shift2_direction, rotate_direction : std_logic;  -- M[x][4] = 0: right (LPM '1')
+  signal lpm_b_direction : std_logic;  -- SHIFT2/SHIFT3: M[x][4] = 0 right (LPM '1')
 begin
 
   memory : entity work.scomp_ram
     generic map (MEM_INIT_FILE => MEM_INIT_FILE)
-    port map (clk_i => clk_i, addr_i => mar, we_i => mw, wdata_i => ram_wdata, rdata_o => mdr,
+    port map (clk_i => clk_i, addr_i => mar, we_i => mw, wdata_i => ac, rdata_o => mdr,
               dbg_clk_i => dbg_clk_i, dbg_addr_i => dbg_addr_i, dbg_data_o => dbg_data_o);
 
+  mar <= pc when fetch_o = '1' else mdr(9 downto 0) when addr_from_mdr = '1' else ram_addr_reg;
 
-  mar <= mdr(9 downto 0) when addr_from_mdr = '1' else ram_addr_reg;
-
-  -- each unit's MDR operand, x"0000" outside its instruction's 3rd clock
-  lpm_operands : process (mdr, mult_sel, div_sel, shift2_sel, rotate_sel)
-  begin
-    mult_b   <= mdr when mult_sel = '1' else (others => '0');
-    div_b    <= mdr when div_sel = '1' else (others => '0');
-    shift2_b <= mdr when shift2_sel = '1' else (others => '0');
-    rotate_b <= mdr when rotate_sel = '1' else (others => '0');
-  end process lpm_operands;
-  shift2_direction <= not shift2_b(4);
-  rotate_direction <= not rotate_b(4);
+  -- the units' MDR operand, x"0000" outside their instructions' 3rd clock
+  lpm_b <= mdr when lpm_sel = '1' else (others => '0');
+  lpm_b_direction <= not lpm_b(4);
 
   multiplier : entity work.lpm_mult16
-    port map (dataa_i => mult_a, datab_i => mult_b, result_o => mult_product);
+    port map (dataa_i => lpm_a, datab_i => lpm_b, result_o => mult_product);
 
   divider : entity work.lpm_divide16
-    port map (numer_i => div_a, denom_i => div_b, quotient_o => div_quotient, remain_o => div_remain);
+    port map (numer_i => lpm_a, denom_i => lpm_b, quotient_o => div_quotient, remain_o => div_remain);
 
   -- SHIFT: by IR[3:0], IR[4] = 1 right (the LPM's direction '1' = right)
   shifter : entity work.lpm_clshift16
     generic map (SHIFTTYPE => "LOGICAL")
-    port map (data_i => shift_data, distance_i => shift_distance,
+    port map (data_i => lpm_a, distance_i => shift_distance,
               direction_i => shift_direction, result_o => shift_result);
 
   -- SHIFT2: by M[x][3:0], M[x][4] = 0 right
   shifter2 : entity work.lpm_clshift16
     generic map (SHIFTTYPE => "LOGICAL")
-    port map (data_i => shift2_data, distance_i => shift2_b(3 downto 0),
-              direction_i => shift2_direction, result_o => shift2_result);
+    port map (data_i => lpm_a, distance_i => lpm_b(3 downto 0),
+              direction_i => lpm_b_direction, result_o => shift2_result);
 
   -- SHIFT3: rotate by M[x][3:0], M[x][4] = 0 right
   rotator : entity work.lpm_clshift16
     generic map (SHIFTTYPE => "ROTATE")
-    port map (data_i => rotate_data, distance_i => rotate_b(3 downto 0),
-              direction_i => rotate_direction, result_o => rotate_result);
+    port map (data_i => lpm_a, distance_i => lpm_b(3 downto 0),
+              direction_i => lpm_b_direction, result_o => rotate_result);
 
   -- The CPU: one clocked process. AC, PC and IR are signals (above; each is read only
   -- in clocks after the one that loads it), the other registers variables; the ports
   -- and the signals to the RAM and the LPM units are registers loaded where they
-  -- change. The words are vectors (numeric_std arithmetic where they add): in
+  -- change, except the flags that follow the state (at the end: from the next state).
+  -- The words are vectors (numeric_std arithmetic where they add): in
   -- synthesis plain registers and adders, in GHDL no conversion on a load or a move.
   cpu : process (clk_i)
     variable state_v   : state_t := RESET;
@@ -156,11 +161,12 @@ begin
     variable pc_n_v    : natural range 0 to MEM_WORDS_c - 1 := 0;  -- PC as a number (FETCH counts it)
     variable xreg_v    : word_t := (others => '0');
     variable yreg_v    : word_t := (others => '0');
-    variable lo_v      : word_t := (others => '0');
-    variable hi_v      : word_t := (others => '0');
+    -- MULT's product {HI,LO}: one 32-bit register (HI = 31..16, LO = 15..0), so the
+    -- product has one reader and the Verilator model forms it only in EX_MULT
+    variable hilo_v    : std_logic_vector(31 downto 0) := (others => '0');
     variable remai_v   : word_t := (others => '0');
     variable opcode_v  : opcode_t := 0;             -- IR[15:10], decoded in DECODE
-    variable halt_v    : boolean := false;
+    variable on_v      : boolean;                   -- a flag that follows the state (at the end)
     -- the return stack: a shift register, (0) the top; 0 at configuration, not reset
     variable stack_v   : stack_t := (others => (others => '0'));
 
@@ -179,8 +185,6 @@ begin
     procedure goto_fetch is
     begin
       state_v := FETCH;
-      ram_addr_reg <= pc;
-      fetch_o <= '1';
     end procedure goto_fetch;
 
     -- a jump (JUMP, a taken JNEG/JPOS/JZERO, CALL, RETURN, reset): PC <- a, and the
@@ -189,8 +193,6 @@ begin
     begin
       set_pc(a);
       state_v := FETCH;
-      ram_addr_reg <= a;
-      fetch_o <= '1';
     end procedure jump_fetch;
 
     -- a + b modulo 2^16
@@ -202,26 +204,19 @@ begin
   begin
     if rising_edge(clk_i) then
       if rstn_i = '0' then
-        -- held in RESET: PC, AC and the memory-write flag cleared, the IO strobes dropped
+        -- held in RESET: PC and AC cleared, the IO strobes and the memory-write flag
+        -- dropped (they follow the state: below)
         state_v := RESET;
         set_pc((others => '0'));
         set_ac(x"0000");
-        mw <= '0';
-        io_cycle_o <= '0';
-        io_write_o <= '0';
         io_data_o  <= (others => '0');
-        mult_sel <= '0'; div_sel <= '0'; shift2_sel <= '0'; rotate_sel <= '0';
-        addr_from_mdr <= '0';
-        fetch_o <= '0';
-        if halt_v then
-          halt_v := false;
+        if halt_o = '1' then
           halt_o <= '0';
         end if;
       else
         case state_v is
           when RESET =>                        -- one clock after rstn_i rises
             set_ac(x"0000");
-            mw <= '0';
             jump_fetch((others => '0'));
 
           when FETCH =>                        -- the RAM reads M[PC]
@@ -232,21 +227,15 @@ begin
               pc_n_v := pc_n_v + 1;
             end if;
             pc <= std_logic_vector(to_unsigned(pc_n_v, 10));
-            addr_from_mdr <= '1';              -- DECODE reads M[IR[9:0]] of the fetched word
-            fetch_o <= '0';
-            state_v := DECODE;
+            state_v := DECODE;                 -- it reads M[IR[9:0]] of the fetched word
 
           when DECODE =>                       -- mdr = the instruction; the RAM reads M[IR[9:0]]
             ir <= mdr;
             opcode_v := to_integer(unsigned(mdr(15 downto 10)));
             ram_addr_reg <= mdr(9 downto 0);
-            addr_from_mdr <= '0';
             case opcode_v is
               when OP_LOAD_c | OP_LOADI_c => state_v := EX_LOAD;   -- LOADI = LOAD (2011)
-              when OP_STORE_c  =>
-                ram_wdata <= ac;
-                mw <= '1';                     -- M[x] written at the end of the 3rd clock
-                state_v := EX_STORE;
+              when OP_STORE_c  => state_v := EX_STORE;  -- M[x] <- AC at the end of the 3rd clock
               when OP_ADD_c    => state_v := EX_ADD;
               when OP_SUB_c    => state_v := EX_SUB;
               when OP_JUMP_c   => state_v := EX_JUMP;
@@ -257,21 +246,18 @@ begin
               when OP_OR_c     => state_v := EX_OR;
               when OP_XOR_c    => state_v := EX_XOR;
               when OP_SHIFT_c  =>
-                shift_data <= ac;
+                lpm_a <= ac;
                 shift_distance  <= mdr(3 downto 0);
                 shift_direction <= mdr(4);      -- IR[4] = 1: right
                 state_v := EX_SHIFT;
               when OP_ADDI_c   => state_v := EX_ADDI;
-              when OP_ILOAD_c  =>
-                addr_from_mdr <= '1';           -- the 3rd clock reads M[M[x][9:0]]
-                state_v := EX_ILOAD;
+              when OP_ILOAD_c  => state_v := EX_ILOAD;  -- it reads M[M[x][9:0]]
               when OP_ISTORE_c => state_v := EX_ISTORE;
               when OP_CALL_c   => state_v := EX_CALL;
               when OP_RETURN_c => state_v := EX_RETURN;
               when OP_IN_c     =>
                 io_addr_o  <= mdr(7 downto 0);
-                io_cycle_o <= '1';             -- the 3rd clock
-                state_v := EX_IN;
+                state_v := EX_IN;              -- the strobe: the 3rd clock
               when OP_OUT_c    =>
                 io_addr_o <= mdr(7 downto 0);
                 io_data_o <= ac;             -- the 3rd and 4th clocks
@@ -283,23 +269,19 @@ begin
               when OP_INCX_c   => state_v := EX_INCX;
               when OP_INCY_c   => state_v := EX_INCY;
               when OP_MULT_c   =>
-                mult_a <= ac;
-                mult_sel <= '1';
+                lpm_a <= ac;
                 state_v := EX_MULT;
               when OP_MLO_c    => state_v := EX_MLO;
               when OP_MHI_c    => state_v := EX_MHI;
               when OP_SHIFT2_c =>
-                shift2_data <= ac;
-                shift2_sel <= '1';
+                lpm_a <= ac;
                 state_v := EX_SHIFT2;
               when OP_DIV_c    =>
-                div_a <= ac;
-                div_sel <= '1';
+                lpm_a <= ac;
                 state_v := EX_DIV;
               when OP_DREM_c   => state_v := EX_DREM;
               when OP_SHIFT3_c =>
-                rotate_data <= ac;
-                rotate_sel <= '1';
+                lpm_a <= ac;
                 state_v := EX_SHIFT3;
               when others      =>              -- NOP and the reserved codes: 2 clocks
                 goto_fetch;
@@ -310,7 +292,6 @@ begin
             set_ac(mdr);
             goto_fetch;
           when EX_STORE =>
-            mw <= '0';
             state_v := EX_STORE2;
           when EX_STORE2 =>
             goto_fetch;
@@ -321,9 +302,8 @@ begin
             set_ac(std_logic_vector(unsigned(ac) - unsigned(mdr)));
             goto_fetch;
           when EX_JUMP =>
-            if ir(9 downto 0) = inst_addr_v and not halt_v then
-              halt_v := true;                  -- a JUMP to its own address
-              halt_o <= '1';
+            if ir(9 downto 0) = inst_addr_v and halt_o = '0' then
+              halt_o <= '1';                   -- a JUMP to its own address
             end if;
             jump_fetch(ir(9 downto 0));
           when EX_JNEG =>
@@ -358,28 +338,22 @@ begin
             goto_fetch;
           when EX_SHIFT2 =>
             set_ac(shift2_result);
-            shift2_sel <= '0';
             goto_fetch;
           when EX_SHIFT3 =>
             set_ac(rotate_result);
-            rotate_sel <= '0';
             goto_fetch;
           when EX_ADDI =>                      -- AC + sign_extend(IR[9:0])
             set_ac(add16(ac, (15 downto 10 => ir(9)) & ir(9 downto 0)));
             goto_fetch;
           when EX_ILOAD =>                     -- mdr = the pointer; the RAM reads M[pointer]
-            addr_from_mdr <= '0';
             state_v := EX_ILOAD2;
           when EX_ILOAD2 =>
             set_ac(mdr);
             goto_fetch;
           when EX_ISTORE =>                    -- mdr = the pointer
             ram_addr_reg <= mdr(9 downto 0);
-            ram_wdata <= ac;
-            mw <= '1';                         -- M[pointer] written at the end of the 4th clock
-            state_v := EX_ISTORE2;
+            state_v := EX_ISTORE2;             -- M[pointer] <- AC at the end of the 4th clock
           when EX_ISTORE2 =>
-            mw <= '0';
             state_v := EX_ISTORE3;
           when EX_ISTORE3 =>
             goto_fetch;
@@ -399,15 +373,10 @@ begin
               severity failure;
             -- pragma translate_on
             set_ac(clean(io_data_i));          -- in hardware a plain wire
-            io_cycle_o <= '0';
             goto_fetch;
           when EX_OUT =>                       -- the 3rd clock: data on the bus; the 4th: the strobe
-            io_cycle_o <= '1';
-            io_write_o <= '1';
             state_v := EX_OUT2;
           when EX_OUT2 =>                      -- devices latch at the end of this clock
-            io_cycle_o <= '0';
-            io_write_o <= '0';
             io_data_o  <= (others => '0');
             goto_fetch;
           when EX_LOADX =>
@@ -429,25 +398,57 @@ begin
             yreg_v := std_logic_vector(unsigned(yreg_v) + 1);
             goto_fetch;
           when EX_MULT =>                      -- {HI,LO} <- signed(AC) * signed(M[x]); AC unchanged
-            lo_v := mult_product(15 downto 0);
-            hi_v := mult_product(31 downto 16);
-            mult_sel <= '0';
+            hilo_v := mult_product;
             goto_fetch;
           when EX_MLO =>
-            set_ac(lo_v);
+            set_ac(hilo_v(15 downto 0));
             goto_fetch;
           when EX_MHI =>
-            set_ac(hi_v);
+            set_ac(hilo_v(31 downto 16));
             goto_fetch;
           when EX_DIV =>
             set_ac(div_quotient);
             remai_v := div_remain;
-            div_sel <= '0';
             goto_fetch;
           when EX_DREM =>
             set_ac(remai_v);
             goto_fetch;
         end case;
+      end if;
+      -- The flags that follow the state, each '1' exactly in the clocks of its states,
+      -- from the next state (state_v now): the values the states that enter and leave
+      -- them used to set and clear, but each one comparison instead of a multiplexer
+      -- over those states (the Verilator model evaluates it at every clock); assigned
+      -- only when they change (GHDL: no transaction in the other clocks), with the
+      -- comparison itself (the netlist's "changed ? new : old" is then just "new" to
+      -- the C++ compiler).
+      on_v := state_v = FETCH;
+      if (fetch_o = '1') /= on_v then
+        fetch_o <= bit_of(on_v);
+      end if;
+      -- the RAM address is the RAM output: IR[9:0] in DECODE, the pointer in EX_ILOAD
+      on_v := state_v = DECODE or state_v = EX_ILOAD;
+      if (addr_from_mdr = '1') /= on_v then
+        addr_from_mdr <= bit_of(on_v);
+      end if;
+      -- STORE's and ISTORE's write at the end of the 3rd / 4th clock
+      on_v := state_v = EX_STORE or state_v = EX_ISTORE2;
+      if (mw = '1') /= on_v then
+        mw <= bit_of(on_v);
+      end if;
+      -- the strobe: IN's 3rd clock, OUT's 4th
+      on_v := state_v = EX_IN or state_v = EX_OUT2;
+      if (io_cycle_o = '1') /= on_v then
+        io_cycle_o <= bit_of(on_v);
+      end if;
+      on_v := state_v = EX_OUT2;
+      if (io_write_o = '1') /= on_v then
+        io_write_o <= bit_of(on_v);
+      end if;
+      -- the LPM units' operand isolation: MDR only in their instructions' 3rd clock
+      on_v := state_v = EX_MULT or state_v = EX_DIV or state_v = EX_SHIFT2 or state_v = EX_SHIFT3;
+      if (lpm_sel = '1') /= on_v then
+        lpm_sel <= bit_of(on_v);
       end if;
       if WAVE_STATE then
         state_pos <= state_t'pos(state_v);
