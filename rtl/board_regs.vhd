@@ -23,23 +23,21 @@ entity board_regs is
 end entity board_regs;
 
 architecture rtl of board_regs is
-  -- two-flip-flop synchronisers; KEY0's start "pressed", so it is also the power-on reset
-  signal sw_meta, sw_sync   : std_logic_vector(15 downto 0) := (others => '0');
-  signal key_meta, key_sync : std_logic_vector(3 downto 0)  := (others => '0');
-  signal di_meta, di_sync   : std_logic_vector(10 downto 0) := (others => '0');
+  -- two-flip-flop synchronisers, the three inputs side by side in one pair of registers
+  -- (for the Verilator engine two registers to copy at every clock instead of six);
+  -- KEY0's start "pressed", so it is also the power-on reset
+  signal meta, sync : std_logic_vector(30 downto 0) := (others => '0');  -- SW15..0 & DI10..0 & KEY3..0
+  alias sw_sync  : std_logic_vector(15 downto 0) is sync(30 downto 15);
+  alias key_meta : std_logic_vector(3 downto 0)  is meta(3 downto 0);
+  alias key_sync : std_logic_vector(3 downto 0)  is sync(3 downto 0);
   signal leds               : std_logic_vector(15 downto 0) := (others => '0');
   signal gled               : std_logic_vector(15 downto 0) := (others => '0');
-  signal rd_switches, rd_xio : std_logic;
 begin
   sync_and_latches : process (clk_i)
   begin
     if rising_edge(clk_i) then
-      sw_meta  <= sw_i;
-      sw_sync  <= sw_meta;
-      key_meta <= key_i;
-      key_sync <= key_meta;
-      di_meta  <= di_i;
-      di_sync  <= di_meta;
+      meta <= sw_i & di_i & key_i;
+      sync <= meta;
       if key_sync(0) = '0' then              -- in reset
         leds <= (others => '0');
         gled <= (others => '0');
@@ -58,8 +56,8 @@ begin
   ledr_o <= '1' & '0' & leds;                -- LEDR17 alive, LEDR16 power-fail (both the robot's lines)
   ledg_o <= gled(8 downto 0);
 
-  rd_switches <= cs_switches_i and not io_write_i;
-  rd_xio      <= cs_xio_i and not io_write_i;
-  rdata_o     <= (sw_sync and (15 downto 0 => rd_switches))
-                 or (("00" & di_sync & key_sync(3 downto 1)) and (15 downto 0 => rd_xio));
+  -- XIO: "00", DI10..DI0, KEY3..KEY1 (sync(14 downto 1))
+  rdata_o <= sw_sync                   when cs_switches_i = '1' and io_write_i = '0' else
+             "00" & sync(14 downto 1)  when cs_xio_i = '1' and io_write_i = '0' else
+             (others => '0');
 end architecture rtl;

@@ -2,7 +2,6 @@
 -- board device and one per robot range (0x80..0x8F, 0xA0..0xB7); BOARD_PROFILE drops 0x05/0x08.
 library ieee;
 use ieee.std_logic_1164.all;
-use ieee.numeric_std.all;
 
 entity io_decoder is
   generic (
@@ -27,8 +26,6 @@ end entity io_decoder;
 architecture rtl of io_decoder is
   constant HAS_EXTRAS_c : boolean := BOARD_PROFILE /= 0;   -- SEVENSEG2 and GLED
 
-  signal addr : natural range 0 to 255;
-
   function sel(hit : boolean) return std_logic is
   begin
     if hit then
@@ -37,16 +34,17 @@ architecture rtl of io_decoder is
     return '0';
   end function sel;
 begin
-  addr <= to_integer(unsigned(io_addr_i));
-
-  cs_switches_o  <= io_cycle_i and sel(addr = 16#00#);
-  cs_leds_o      <= io_cycle_i and sel(addr = 16#01#);
-  cs_timer_o     <= io_cycle_i and sel(addr = 16#02#);
-  cs_xio_o       <= io_cycle_i and sel(addr = 16#03#);
-  cs_sevenseg_o  <= io_cycle_i and sel(addr = 16#04#);
-  cs_sevenseg2_o <= io_cycle_i and sel(HAS_EXTRAS_c and addr = 16#05#);
-  cs_lcd_o       <= io_cycle_i and sel(addr = 16#06#);
-  cs_gled_o      <= io_cycle_i and sel(HAS_EXTRAS_c and addr = 16#08#);
-  cs_robot_o     <= io_cycle_i and sel(addr >= 16#80# and addr <= 16#8F#);
-  cs_sonar_o     <= io_cycle_i and sel(addr >= 16#A0# and addr <= 16#B7#);
+  -- the address compared as bits (an integer's range test is a signed compare in the
+  -- netlist, which the Verilator engine evaluates at every clock)
+  cs_switches_o  <= io_cycle_i and sel(io_addr_i = x"00");
+  cs_leds_o      <= io_cycle_i and sel(io_addr_i = x"01");
+  cs_timer_o     <= io_cycle_i and sel(io_addr_i = x"02");
+  cs_xio_o       <= io_cycle_i and sel(io_addr_i = x"03");
+  cs_sevenseg_o  <= io_cycle_i and sel(io_addr_i = x"04");
+  cs_sevenseg2_o <= io_cycle_i and sel(HAS_EXTRAS_c and io_addr_i = x"05");
+  cs_lcd_o       <= io_cycle_i and sel(io_addr_i = x"06");
+  cs_gled_o      <= io_cycle_i and sel(HAS_EXTRAS_c and io_addr_i = x"08");
+  cs_robot_o     <= io_cycle_i and sel(io_addr_i(7 downto 4) = "1000");                   -- 0x80..0x8F
+  cs_sonar_o     <= io_cycle_i and sel(io_addr_i(7 downto 5) = "101"                     -- 0xA0..0xB7
+                                       and io_addr_i(4 downto 3) /= "11");
 end architecture rtl;

@@ -36,8 +36,6 @@ architecture rtl of robot_io is
   signal watchdog_r           : std_logic := '0';
   signal loffset_r, roffset_r : unsigned(31 downto 0) := (others => '0');  -- counts at the last reset
   signal lprev_r, rprev_r     : unsigned(31 downto 0) := (others => '0');  -- counts at the last 10 Hz edge
-  signal lpos, rpos           : unsigned(31 downto 0);
-  signal lvel_now, rvel_now   : std_logic_vector(15 downto 0);  -- floor(V/64) of the window ending now
 
   -- floor(V / 64) of the 32-bit difference, as a 16-bit word
   function vel_word(now, prev : unsigned(31 downto 0)) return std_logic_vector is
@@ -47,6 +45,18 @@ architecture rtl of robot_io is
     v_v := shift_right(v_v, 6);
     return std_logic_vector(v_v(15 downto 0));
   end function vel_word;
+
+  -- a position word: the count since the last reset, its low (high = false) or high half
+  function pos_half(count : std_logic_vector(31 downto 0); offset : unsigned(31 downto 0);
+                    high : boolean) return std_logic_vector is
+    variable v_v : unsigned(31 downto 0);
+  begin
+    v_v := unsigned(count) - offset;
+    if high then
+      return std_logic_vector(v_v(31 downto 16));
+    end if;
+    return std_logic_vector(v_v(15 downto 0));
+  end function pos_half;
 begin
   registers : process (clk_i)
   begin
@@ -62,20 +72,24 @@ begin
         lprev_r   <= unsigned(lcount_i);
         rprev_r   <= unsigned(rcount_i);
       else
+        -- the velocity of the window that ends at this 10 Hz edge: what the register takes
+        -- and what the controllers act on at the same edge (docs/robot-io.md)
         if rise_10hz_i = '1' then
-          lvel_r  <= lvel_now;
-          rvel_r  <= rvel_now;
+          lvel_r  <= vel_word(unsigned(lcount_i), lprev_r);
+          rvel_r  <= vel_word(unsigned(rcount_i), rprev_r);
           lprev_r <= unsigned(lcount_i);
           rprev_r <= unsigned(rcount_i);
         end if;
-        if cs_i = '1' and io_write_i = '1' then
-          if io_addr_i = x"3" then
-            lvelcmd_r  <= io_data_i;
-            watchdog_r <= not watchdog_r;
-          elsif io_addr_i = x"B" then
-            rvelcmd_r  <= io_data_i;
-            watchdog_r <= not watchdog_r;
-          end if;
+        -- one test per register (for the Verilator engine each next value is then a plain
+        -- hold-or-load); 0x83 and 0x8B differ in bit 3 alone
+        if cs_i = '1' and io_write_i = '1' and io_addr_i = x"3" then
+          lvelcmd_r <= io_data_i;
+        end if;
+        if cs_i = '1' and io_write_i = '1' and io_addr_i = x"B" then
+          rvelcmd_r <= io_data_i;
+        end if;
+        if cs_i = '1' and io_write_i = '1' and io_addr_i(2 downto 0) = "011" then
+          watchdog_r <= not watchdog_r;
         end if;
       end if;
     end if;
@@ -84,36 +98,41 @@ begin
   left_wheel : entity work.vel_control
     generic map (NEGATE_CMD => false)
     port map (clk_i => clk_i, rstn_i => rstn_i, rise_10hz_i => rise_10hz_i,
-              velcmd_i => lvelcmd_r, vel_i => lvel_now,
+              velcmd_i => lvelcmd_r, count_i => lcount_i, prev_i => std_logic_vector(lprev_r),
               duty_o => lpwm_duty_o, dir_o => lpwm_dir_o, drive_o => open);
 
   right_wheel : entity work.vel_control
     generic map (NEGATE_CMD => true)
     port map (clk_i => clk_i, rstn_i => rstn_i, rise_10hz_i => rise_10hz_i,
-              velcmd_i => rvelcmd_r, vel_i => rvel_now,
+              velcmd_i => rvelcmd_r, count_i => rcount_i, prev_i => std_logic_vector(rprev_r),
               duty_o => rpwm_duty_o, dir_o => rpwm_dir_o, drive_o => open);
 
-  -- the velocity of the window that ends at this 10 Hz edge: what the register takes and
-  -- what the controllers act on at the same edge (docs/robot-io.md)
-  lvel_now <= vel_word(unsigned(lcount_i), lprev_r);
-  rvel_now <= vel_word(unsigned(rcount_i), rprev_r);
-
-  lpos <= unsigned(lcount_i) - loffset_r;
-  rpos <= unsigned(rcount_i) - roffset_r;
-
+  -- IN data: each word an expression used once, under the IN's tests (for the Verilator
+  -- engine the multiplexer is then evaluated only during an IN to 0x80..0x8F, not at every
+  -- clock); 0, 1, 2 the left wheel, 8, 9, A the right (io_addr(3)), the rest x"0000"
   read_mux : process (all)
   begin
     rdata_o <= (others => '0');
-    if cs_i = '1' and io_write_i = '0' then
-      case io_addr_i is
-        when x"0"   => rdata_o <= std_logic_vector(lpos(15 downto 0));
-        when x"1"   => rdata_o <= std_logic_vector(lpos(31 downto 16));
-        when x"2"   => rdata_o <= lvel_r;
-        when x"8"   => rdata_o <= std_logic_vector(rpos(15 downto 0));
-        when x"9"   => rdata_o <= std_logic_vector(rpos(31 downto 16));
-        when x"A"   => rdata_o <= rvel_r;
-        when others => null;
-      end case;
+    if cs_i = '1' and io_write_i = '0' and io_addr_i(2) = '0' then
+      if io_addr_i(1) = '1' then
+        if io_addr_i(0) = '0' then                     -- LVEL / RVEL
+          if io_addr_i(3) = '0' then
+            rdata_o <= lvel_r;
+          else
+            rdata_o <= rvel_r;
+          end if;
+        end if;
+      elsif io_addr_i(3) = '0' then                    -- LPOSLOW / LPOSHIGH
+        if io_addr_i(0) = '0' then
+          rdata_o <= pos_half(lcount_i, loffset_r, false);
+        else
+          rdata_o <= pos_half(lcount_i, loffset_r, true);
+        end if;
+      elsif io_addr_i(0) = '0' then                    -- RPOSLOW / RPOSHIGH
+        rdata_o <= pos_half(rcount_i, roffset_r, false);
+      else
+        rdata_o <= pos_half(rcount_i, roffset_r, true);
+      end if;
     end if;
   end process read_mux;
 

@@ -11,6 +11,7 @@
 -- (tests/hdl/test_timebase_runtime.py runs both side by side).
 library ieee;
 use ieee.std_logic_1164.all;
+use ieee.numeric_std.all;
 
 entity timebase is
   generic (
@@ -93,11 +94,15 @@ begin
     signal period_count : natural range 0 to 2**26 - 1 := 0;
     -- where the counts stand when (e + phase) mod T = 0, mod P = 0 and mod P = P/2
     signal tick_at, rise_at, fall_at : natural range 0 to 2**26 - 1;
+    -- P/2 as a shift: the netlist of an integer / 2 is a signed division, and the Verilator
+    -- engine evaluates these nets at every clock (GHDL once: the ports never change)
+    signal half_period : natural range 0 to 2**25 - 1;
   begin
+    half_period <= to_integer(shift_right(to_unsigned(cfg_period_clocks_i, 26), 1));
     tick_at <= 0 when cfg_tick_phase_i = 0 else cfg_tick_clocks_i - cfg_tick_phase_i;
     rise_at <= 0 when cfg_phase_i = 0 else cfg_period_clocks_i - cfg_phase_i;
-    fall_at <= cfg_period_clocks_i / 2 - cfg_phase_i when cfg_phase_i <= cfg_period_clocks_i / 2
-               else cfg_period_clocks_i + cfg_period_clocks_i / 2 - cfg_phase_i;
+    fall_at <= half_period - cfg_phase_i when cfg_phase_i <= half_period
+               else cfg_period_clocks_i + half_period - cfg_phase_i;
 
     divider : process (clk_i)
     begin

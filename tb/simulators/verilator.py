@@ -57,8 +57,11 @@ CONVERGE_ARGS = ["--converge-limit", "100000"]
 #: Verilator's optimisations: -O3 without its data-flow-graph pass (DFG): on this netlist DFG
 #: pulls shared subexpressions out into temporaries computed at every clock, where without it
 #: they stay inside the branch that uses them (the Right Wall at 12.5 MHz: -9 % instructions
-#: per clock under callgrind, -11 % simulator CPU; docs/verilator.md)
-OPT_ARGS = ["-O3", "-fno-dfg"]
+#: per clock under callgrind, -11 % simulator CPU; docs/verilator.md). --gate-stmts: the
+#: size up to which Verilator substitutes a net used once into its user (default 100); the
+#: wheels' next values (rtl/vel_control.vhd) are larger single expressions that stay inside
+#: the 10 Hz edge's branch only when substituted whole (callgrind per clock, with that file)
+OPT_ARGS = ["-O3", "-fno-dfg", "--gate-stmts", "2000"]
 
 
 @dataclass(frozen=True)
