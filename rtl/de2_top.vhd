@@ -66,11 +66,12 @@ entity de2_top is
     dbg_data_o     : out std_logic_vector(15 downto 0);
     lcd_frame_o    : out std_logic;                      -- one clock at each end of an LCD refresh
     -- simulation inputs, with RUNTIME_CFG only: the divider's power-up configuration
-    -- (CLK_HZ/10_000, CLK_HZ/10, the phase, the phase mod CLK_HZ/10_000: rtl/timebase.vhd)
+    -- (CLK_HZ/10_000, CLK_HZ/10 and the phase's targets: rtl/timebase.vhd)
     cfg_tick_clocks_i   : in natural range 1 to 65535     := 10;
     cfg_period_clocks_i : in natural range 2 to 2**26 - 1 := 10_000;
-    cfg_phase_i         : in natural range 0 to 2**26 - 1 := 0;
-    cfg_tick_phase_i    : in natural range 0 to 65535     := 0
+    cfg_tick_at_i       : in natural range 0 to 65535     := 0;
+    cfg_rise_at_i       : in natural range 0 to 2**26 - 1 := 0;
+    cfg_fall_at_i       : in natural range 0 to 2**26 - 1 := 5_000
   );
 end entity de2_top;
 
@@ -133,7 +134,7 @@ begin
     generic map (CLK_HZ => CLK_HZ, DIVIDER_PHASE => DIVIDER_PHASE, RUNTIME_CFG => RUNTIME_CFG)
     port map (clk_i => clk_i, tick_10khz_o => tick_10khz, rise_10hz_o => rise_10hz, fall_10hz_o => fall_10hz,
               cfg_tick_clocks_i => cfg_tick_clocks_i, cfg_period_clocks_i => cfg_period_clocks_i,
-              cfg_phase_i => cfg_phase_i, cfg_tick_phase_i => cfg_tick_phase_i);
+              cfg_tick_at_i => cfg_tick_at_i, cfg_rise_at_i => cfg_rise_at_i, cfg_fall_at_i => cfg_fall_at_i);
 
   decoder : entity work.io_decoder
     generic map (BOARD_PROFILE => BOARD_PROFILE)

@@ -7,11 +7,42 @@
 -- is a simulation input, fixed for the whole run (the simulator sets the ports before
 -- the first clock edge, as an FPGA's configuration sets its registers' power-up
 -- values). The counters then power up at 0 and the enables compare them with targets
--- derived from the phase: the same enables, clock for clock, as the generic version
--- (tests/hdl/test_timebase_runtime.py runs both side by side).
+-- derived from the phase (timebase_cfg_pkg below): the same enables, clock for clock, as
+-- the generic version (tests/hdl/test_timebase_runtime.py runs both side by side). The
+-- targets come in on ports, computed once by whoever sets the configuration: computed
+-- here, from the phase, they were nets the Verilator engine evaluated at every clock.
 library ieee;
 use ieee.std_logic_1164.all;
-use ieee.numeric_std.all;
+
+package timebase_cfg_pkg is
+  -- where the counts e mod T and e mod P stand in the clock ending at edge e with
+  -- (e + phase) mod T = 0 (the tick), (e + phase) mod P = 0 (the rise) and = P/2 (the fall);
+  -- T = CLK_HZ / 10_000, P = CLK_HZ / 10, phase < P (tb/hdl/vl_board_sim.v has the same
+  -- three formulas in Verilog)
+  function tick_at(tick_clocks, phase : natural) return natural;
+  function rise_at(period_clocks, phase : natural) return natural;
+  function fall_at(period_clocks, phase : natural) return natural;
+end package timebase_cfg_pkg;
+
+package body timebase_cfg_pkg is
+  function tick_at(tick_clocks, phase : natural) return natural is
+  begin
+    return (tick_clocks - phase mod tick_clocks) mod tick_clocks;
+  end function tick_at;
+
+  function rise_at(period_clocks, phase : natural) return natural is
+  begin
+    return (period_clocks - phase) mod period_clocks;
+  end function rise_at;
+
+  function fall_at(period_clocks, phase : natural) return natural is
+  begin
+    return (period_clocks + period_clocks / 2 - phase) mod period_clocks;
+  end function fall_at;
+end package body timebase_cfg_pkg;
+
+library ieee;
+use ieee.std_logic_1164.all;
 
 entity timebase is
   generic (
@@ -22,11 +53,13 @@ entity timebase is
   port (
     clk_i        : in  std_logic;
     -- with RUNTIME_CFG only (constant during a run): T = CLK_HZ / 10_000, P = CLK_HZ / 10,
-    -- the phase (< P) and the phase mod T
+    -- and the targets of the phase (timebase_cfg_pkg: tick_at(T, phase), rise_at(P, phase),
+    -- fall_at(P, phase); the defaults are phase 0's)
     cfg_tick_clocks_i   : in natural range 1 to 65535     := 10;
     cfg_period_clocks_i : in natural range 2 to 2**26 - 1 := 10_000;
-    cfg_phase_i         : in natural range 0 to 2**26 - 1 := 0;
-    cfg_tick_phase_i    : in natural range 0 to 65535     := 0;
+    cfg_tick_at_i       : in natural range 0 to 65535     := 0;
+    cfg_rise_at_i       : in natural range 0 to 2**26 - 1 := 0;
+    cfg_fall_at_i       : in natural range 0 to 2**26 - 1 := 5_000;
     tick_10khz_o : out std_logic;   -- high in the clock ending at edge e iff (e + DIVIDER_PHASE) mod T = 0
     rise_10hz_o  : out std_logic;   -- ... iff (e + DIVIDER_PHASE) mod P = 0
     fall_10hz_o  : out std_logic    -- ... iff (e + DIVIDER_PHASE) mod P = P/2
@@ -92,18 +125,7 @@ begin
     -- e mod T and e mod P in the clock ending at edge e (power-up 0: edge 0 ends clock 0)
     signal tick_count   : natural range 0 to 65535     := 0;
     signal period_count : natural range 0 to 2**26 - 1 := 0;
-    -- where the counts stand when (e + phase) mod T = 0, mod P = 0 and mod P = P/2
-    signal tick_at, rise_at, fall_at : natural range 0 to 2**26 - 1;
-    -- P/2 as a shift: the netlist of an integer / 2 is a signed division, and the Verilator
-    -- engine evaluates these nets at every clock (GHDL once: the ports never change)
-    signal half_period : natural range 0 to 2**25 - 1;
   begin
-    half_period <= to_integer(shift_right(to_unsigned(cfg_period_clocks_i, 26), 1));
-    tick_at <= 0 when cfg_tick_phase_i = 0 else cfg_tick_clocks_i - cfg_tick_phase_i;
-    rise_at <= 0 when cfg_phase_i = 0 else cfg_period_clocks_i - cfg_phase_i;
-    fall_at <= half_period - cfg_phase_i when cfg_phase_i <= half_period
-               else cfg_period_clocks_i + half_period - cfg_phase_i;
-
     divider : process (clk_i)
     begin
       if rising_edge(clk_i) then
@@ -120,8 +142,8 @@ begin
       end if;
     end process divider;
 
-    tick_10khz_o <= bit_of(tick_count = tick_at);
-    rise_10hz_o  <= bit_of(period_count = rise_at);
-    fall_10hz_o  <= bit_of(period_count = fall_at);
+    tick_10khz_o <= bit_of(tick_count = cfg_tick_at_i);
+    rise_10hz_o  <= bit_of(period_count = cfg_rise_at_i);
+    fall_10hz_o  <= bit_of(period_count = cfg_fall_at_i);
   end generate runtime;
 end architecture rtl;

@@ -5,6 +5,7 @@
 library ieee;
 use ieee.std_logic_1164.all;
 use ieee.numeric_std.all;
+use work.timebase_cfg_pkg.all;
 
 entity board_sim is
   generic (
@@ -142,8 +143,8 @@ begin
                  DIVIDER_PHASE => DIVIDER_PHASE, WAVE_STATE => WAVE_STATE, RUNTIME_CFG => RUNTIME_CFG,
                  IO_EVENTS => true)
     port map (
-      cfg_tick_clocks_i => T_c, cfg_period_clocks_i => P_c, cfg_phase_i => DIVIDER_PHASE,
-      cfg_tick_phase_i => DIVIDER_PHASE mod T_c,
+      cfg_tick_clocks_i => T_c, cfg_period_clocks_i => P_c, cfg_tick_at_i => tick_at(T_c, DIVIDER_PHASE),
+      cfg_rise_at_i => rise_at(P_c, DIVIDER_PHASE), cfg_fall_at_i => fall_at(P_c, DIVIDER_PHASE),
       clk_i => clk, key_i => key_i, sw_i => sw_i, ledr_o => ledr_o, ledg_o => ledg_o,
       hex0_o => hex0_o, hex1_o => hex1_o, hex2_o => hex2_o, hex3_o => hex3_o,
       hex4_o => hex4_o, hex5_o => hex5_o, hex6_o => hex6_o, hex7_o => hex7_o,

@@ -4,6 +4,7 @@
 -- SKEW is added to the run-time phase (a test proves the comparison can fail).
 library ieee;
 use ieee.std_logic_1164.all;
+use work.timebase_cfg_pkg.all;
 
 entity timebase_pair_bench is
   generic (
@@ -29,7 +30,8 @@ begin
     generic map (RUNTIME_CFG => true)
     port map (clk_i => clk, tick_10khz_o => tick_r, rise_10hz_o => rise_r, fall_10hz_o => fall_r,
               cfg_tick_clocks_i => T_c, cfg_period_clocks_i => P_c,
-              cfg_phase_i => PH_c, cfg_tick_phase_i => PH_c mod T_c);
+              cfg_tick_at_i => tick_at(T_c, PH_c), cfg_rise_at_i => rise_at(P_c, PH_c),
+              cfg_fall_at_i => fall_at(P_c, PH_c));
 
   run : process
     variable ticks, rises, falls : natural := 0;

@@ -51,8 +51,9 @@ entity vl_board_core is
     -- the divider's power-up configuration (constant during a run)
     cfg_tick_clocks_i   : in natural range 1 to 65535     := 10;
     cfg_period_clocks_i : in natural range 2 to 2**26 - 1 := 10_000;
-    cfg_phase_i         : in natural range 0 to 2**26 - 1 := 0;
-    cfg_tick_phase_i    : in natural range 0 to 65535     := 0
+    cfg_tick_at_i       : in natural range 0 to 65535     := 0;
+    cfg_rise_at_i       : in natural range 0 to 2**26 - 1 := 0;
+    cfg_fall_at_i       : in natural range 0 to 2**26 - 1 := 5_000
   );
 end entity vl_board_core;
 
@@ -66,7 +67,7 @@ begin
                  DIVIDER_PHASE => DIVIDER_PHASE, WAVE_STATE => WAVE_STATE, RUNTIME_CFG => RUNTIME_CFG)
     port map (
       cfg_tick_clocks_i => cfg_tick_clocks_i, cfg_period_clocks_i => cfg_period_clocks_i,
-      cfg_phase_i => cfg_phase_i, cfg_tick_phase_i => cfg_tick_phase_i,
+      cfg_tick_at_i => cfg_tick_at_i, cfg_rise_at_i => cfg_rise_at_i, cfg_fall_at_i => cfg_fall_at_i,
       clk_i => clk_i, key_i => key_i, sw_i => sw_i, ledr_o => ledr_o, ledg_o => ledg_o,
       hex0_o => hex0_o, hex1_o => hex1_o, hex2_o => hex2_o, hex3_o => hex3_o,
       hex4_o => hex4_o, hex5_o => hex5_o, hex6_o => hex6_o, hex7_o => hex7_o,
@@ -88,7 +89,7 @@ begin
     generic map (CLK_HZ => CLK_HZ, DIVIDER_PHASE => DIVIDER_PHASE, RUNTIME_CFG => RUNTIME_CFG)
     port map (clk_i => clk_i, tick_10khz_o => echo_tick, rise_10hz_o => open, fall_10hz_o => open,
               cfg_tick_clocks_i => cfg_tick_clocks_i, cfg_period_clocks_i => cfg_period_clocks_i,
-              cfg_phase_i => cfg_phase_i, cfg_tick_phase_i => cfg_tick_phase_i);
+              cfg_tick_at_i => cfg_tick_at_i, cfg_rise_at_i => cfg_rise_at_i, cfg_fall_at_i => cfg_fall_at_i);
 
   -- the transducers' echo (tb/hdl/echo_model.vhd, as in board_sim)
   echoes : entity work.echo_model

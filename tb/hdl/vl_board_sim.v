@@ -194,6 +194,10 @@ module `BOARD_LIVE (
   reg [31:0] cfg_hz = 32'd100000, cfg_phase = 32'd0;
   reg [15:0] cfg_tick_clocks = 16'd10, cfg_tick_phase = 16'd0;
   reg [25:0] cfg_period_clocks = 26'd10000, cfg_phase_r = 26'd0;
+  // the phase's targets (rtl/timebase.vhd's timebase_cfg_pkg, the same formulas), computed
+  // here once: in the divider they were nets evaluated at every clock
+  reg [15:0] cfg_tick_at = 16'd0;
+  reg [25:0] cfg_rise_at = 26'd0, cfg_fall_at = 26'd5000;
   initial begin
     if (!$value$plusargs("clk_hz=%d", cfg_hz)) cfg_hz = 32'd100000;
     if (!$value$plusargs("divider_phase=%d", cfg_phase)) cfg_phase = 32'd0;
@@ -201,6 +205,10 @@ module `BOARD_LIVE (
     cfg_period_clocks = 26'(cfg_hz / 32'd10);
     cfg_phase_r = 26'(cfg_phase % (cfg_hz / 32'd10));
     cfg_tick_phase = 16'(cfg_phase_r % {10'd0, cfg_tick_clocks});
+    cfg_tick_at = 16'((32'(cfg_tick_clocks) - 32'(cfg_tick_phase)) % 32'(cfg_tick_clocks));
+    cfg_rise_at = 26'((32'(cfg_period_clocks) - 32'(cfg_phase_r)) % 32'(cfg_period_clocks));
+    cfg_fall_at = 26'((32'(cfg_period_clocks) + 32'(cfg_period_clocks) / 32'd2 - 32'(cfg_phase_r))
+                      % 32'(cfg_period_clocks));
   end
 
   // ------------------------------------------------------------ the board's clock
@@ -246,7 +254,7 @@ module `BOARD_LIVE (
     .io_first_edge_o(io_first_edge_o), .io_first_pc_o(io_first_pc_o), .io_first_addr_o(io_first_addr_o),
     .io_first_out_o(io_first_out_o),
     .cfg_tick_clocks_i(cfg_tick_clocks), .cfg_period_clocks_i(cfg_period_clocks),
-    .cfg_phase_i(cfg_phase_r), .cfg_tick_phase_i(cfg_tick_phase));
+    .cfg_tick_at_i(cfg_tick_at), .cfg_rise_at_i(cfg_rise_at), .cfg_fall_at_i(cfg_fall_at));
 
   // The HD44780 model takes RS, RW and D at E's fall. Fed the board's pins themselves, its
   // next-state logic (the DDRAM's 128 write multiplexers, GHDL's netlist) reads nets of the
