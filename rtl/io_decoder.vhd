@@ -2,6 +2,7 @@
 -- board device and one per robot range (0x80..0x8F, 0xA0..0xB7); BOARD_PROFILE drops 0x05/0x08.
 library ieee;
 use ieee.std_logic_1164.all;
+use ieee.numeric_std.all;
 
 entity io_decoder is
   generic (
@@ -45,6 +46,5 @@ begin
   cs_lcd_o       <= io_cycle_i and sel(io_addr_i = x"06");
   cs_gled_o      <= io_cycle_i and sel(HAS_EXTRAS_c and io_addr_i = x"08");
   cs_robot_o     <= io_cycle_i and sel(io_addr_i(7 downto 4) = "1000");                   -- 0x80..0x8F
-  cs_sonar_o     <= io_cycle_i and sel(io_addr_i(7 downto 5) = "101"                     -- 0xA0..0xB7
-                                       and io_addr_i(4 downto 3) /= "11");
+  cs_sonar_o     <= io_cycle_i and sel(unsigned(io_addr_i) - 16#A0# < 16#18#);          -- 0xA0..0xB7 (8 bits, wrapping)
 end architecture rtl;

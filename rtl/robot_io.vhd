@@ -46,6 +46,14 @@ architecture rtl of robot_io is
     return std_logic_vector(v_v(15 downto 0));
   end function vel_word;
 
+  function bit_of(b : boolean) return std_logic is
+  begin
+    if b then
+      return '1';
+    end if;
+    return '0';
+  end function bit_of;
+
   -- a position word: the count since the last reset, its low (high = false) or high half
   function pos_half(count : std_logic_vector(31 downto 0); offset : unsigned(31 downto 0);
                     high : boolean) return std_logic_vector is
@@ -88,9 +96,7 @@ begin
         if cs_i = '1' and io_write_i = '1' and io_addr_i = x"B" then
           rvelcmd_r <= io_data_i;
         end if;
-        if cs_i = '1' and io_write_i = '1' and io_addr_i(2 downto 0) = "011" then
-          watchdog_r <= not watchdog_r;
-        end if;
+        watchdog_r <= watchdog_r xor (cs_i and io_write_i and bit_of(io_addr_i(2 downto 0) = "011"));
       end if;
     end if;
   end process registers;

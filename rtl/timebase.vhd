@@ -126,15 +126,18 @@ begin
     signal tick_count   : natural range 0 to 65535     := 0;
     signal period_count : natural range 0 to 2**26 - 1 := 0;
   begin
+    -- the wraps test equality: from 0, with the lengths fixed for the run, a count never
+    -- passes its length - 1 (an equality is cheaper for the Verilator engine than an
+    -- integer's signed compare)
     divider : process (clk_i)
     begin
       if rising_edge(clk_i) then
-        if tick_count >= cfg_tick_clocks_i - 1 then
+        if tick_count = cfg_tick_clocks_i - 1 then
           tick_count <= 0;
         else
           tick_count <= tick_count + 1;
         end if;
-        if period_count >= cfg_period_clocks_i - 1 then
+        if period_count = cfg_period_clocks_i - 1 then
           period_count <= 0;
         else
           period_count <= period_count + 1;

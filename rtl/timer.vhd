@@ -25,11 +25,7 @@ begin
       if rstn_i = '0' or clear_i = '1' then
         count <= 0;
       elsif fall_10hz_i = '1' then
-        if count = 65535 then
-          count <= 0;
-        else
-          count <= count + 1;
-        end if;
+        count <= (count + 1) mod 65536;       -- wraps
       end if;
     end if;
   end process counter;
