@@ -44,7 +44,8 @@ architecture rtl of vel_control is
   -- and the integral passes as its own 16-bit subtype (an integer parameter is one
   -- sign-extended net for every call inside). Why: a net used twice is evaluated by the
   -- Verilator engine at every board clock; with each term used once, each register's next
-  -- value is one expression, evaluated only in the 10 Hz edge's clock. GHDL runs the
+  -- value is one expression, evaluated only in the 10 Hz edge's clock (as long as Verilator
+  -- substitutes it whole: --gate-stmts in tb/simulators/verilator.py). GHDL runs the
   -- functions only in that clock too.
 
   -- the command: the low byte, signed; 0x80 is taken as 0; the right wheel's negated
